@@ -1,0 +1,58 @@
+//! The command line: parses arguments, dispatches to the subcommands, prints errors with their cause chain.
+
+use clap::{Parser, Subcommand};
+
+/// gearsph: SPH simulation of gear meshing impact.
+#[derive(Debug, Parser)]
+#[command(name = "gearsph", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Print a gear's ISO 21771 data, or export its outline or particles.
+    Gear(crate::commands::gear_cmd::GearArgs),
+    /// Print the data of a gear pair in mesh.
+    Pair(crate::commands::gear_cmd::PairArgs),
+}
+
+/// Runs the program on the process arguments and returns the exit code.
+pub fn main() -> i32 {
+    let args: Vec<String> = std::env::args().collect();
+    run_args(&args)
+}
+
+/// Runs the program on the given arguments (the first is the program name) and returns the exit code.
+pub fn run_args(args: &[String]) -> i32 {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { crate::error::EXIT_BAD_INPUT } else { 0 };
+            let _ = e.print();
+            return code;
+        }
+    };
+    match dispatch(cli) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: {e}");
+            let mut source = std::error::Error::source(&e);
+            while let Some(s) = source {
+                eprintln!("  caused by: {s}");
+                source = s.source();
+            }
+            e.exit_code()
+        }
+    }
+}
+
+fn dispatch(cli: Cli) -> crate::AppResult<()> {
+    match cli.command {
+        Command::Gear(a) => crate::commands::gear_cmd::gear_command(&a),
+        Command::Pair(a) => crate::commands::gear_cmd::pair_command(&a),
+    }
+}

@@ -1,0 +1,1 @@
+//! `gearsph gear` and `gearsph pair` (placeholder until written).

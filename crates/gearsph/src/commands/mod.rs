@@ -1,0 +1,3 @@
+//! One module per subcommand that is not a simulation run.
+
+pub mod gear_cmd;

@@ -1,0 +1,75 @@
+//! Errors that reach the user, and the exit code each one maps to (DESIGN.md, "Command line").
+
+use std::fmt;
+
+/// Exit code for bad input: case files, flags, files, gear parameters that cannot be made.
+pub const EXIT_BAD_INPUT: i32 = 2;
+/// Exit code for a simulation that failed (NaN, blow-up, particles lost); the last good state is written.
+pub const EXIT_SIMULATION_FAILED: i32 = 3;
+/// Exit code for a run stopped by the user (Ctrl-C), after everything was written.
+pub const EXIT_INTERRUPTED: i32 = 130;
+
+/// An error of the application, classified by what the user has to do about it.
+#[derive(Debug)]
+pub enum AppError {
+    /// The input is wrong: the message names the key or flag, the value and what is allowed.
+    BadInput(String),
+    /// The simulation failed while running; the message says what, where and when.
+    SimulationFailed(String),
+    /// Reading or writing a file failed.
+    Io { path: std::path::PathBuf, source: std::io::Error },
+    /// The user interrupted the run.
+    Interrupted,
+}
+
+impl AppError {
+    /// Shorthand for [`AppError::BadInput`].
+    pub fn bad_input(msg: impl Into<String>) -> Self {
+        AppError::BadInput(msg.into())
+    }
+
+    /// Wraps an I/O error with the path it concerns.
+    pub fn io(path: impl Into<std::path::PathBuf>, source: std::io::Error) -> Self {
+        AppError::Io { path: path.into(), source }
+    }
+
+    /// The process exit code for this error.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            AppError::BadInput(_) => EXIT_BAD_INPUT,
+            // A file that cannot be read or written is the user's input or environment.
+            AppError::Io { .. } => EXIT_BAD_INPUT,
+            AppError::SimulationFailed(_) => EXIT_SIMULATION_FAILED,
+            AppError::Interrupted => EXIT_INTERRUPTED,
+        }
+    }
+}
+
+impl fmt::Display for AppError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AppError::BadInput(m) => write!(f, "{m}"),
+            AppError::SimulationFailed(m) => write!(f, "simulation failed: {m}"),
+            AppError::Io { path, source } => write!(f, "{}: {source}", path.display()),
+            AppError::Interrupted => write!(f, "interrupted by the user"),
+        }
+    }
+}
+
+impl std::error::Error for AppError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            AppError::Io { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}
+
+impl From<gear::GearError> for AppError {
+    fn from(e: gear::GearError) -> Self {
+        AppError::BadInput(e.to_string())
+    }
+}
+
+/// Result type of the application.
+pub type AppResult<T> = Result<T, AppError>;

@@ -1,0 +1,13 @@
+//! gearsph: SPH simulation of gear meshing impact (Imin & Geni 2014 and beyond).
+//!
+//! The library holds the whole application so that tests call it directly; `main` is one call to [`cli::main`].
+#![warn(missing_docs)]
+
+pub mod case;
+pub mod cli;
+pub mod commands;
+pub mod error;
+pub mod figures;
+pub mod vtk;
+
+pub use error::{AppError, AppResult};

@@ -1,0 +1,1 @@
+//! VTK XML output (placeholder until written).

@@ -1,0 +1,1 @@
+//! SPH elastic solid solver.
