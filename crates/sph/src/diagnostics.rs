@@ -1,0 +1,74 @@
+//! Whole-model and per-body quantities: stress extremes, energies, momentum, centre-of-mass velocity.
+
+use crate::equations::constitutive::{invariants, von_mises};
+use crate::kernel::Kernel;
+use crate::math::{Real, Vector};
+use crate::solver::Solver;
+
+/// Quantities of one body (2D: per metre of thickness).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyStats<const D: usize> {
+    /// Largest von Mises stress, Pa.
+    pub max_von_mises: Real,
+    /// Where it is, m.
+    pub max_von_mises_position: Vector<D>,
+    /// Largest sigma_xx, Pa.
+    pub max_sigma_xx: Real,
+    /// Smallest sigma_xx, Pa.
+    pub min_sigma_xx: Real,
+    /// Kinetic energy sum m v^2 / 2, J.
+    pub kinetic_energy: Real,
+    /// Strain energy sum V w(sigma), J.
+    pub strain_energy: Real,
+    /// Total mass, kg.
+    pub mass: Real,
+    /// Linear momentum, kg m/s.
+    pub momentum: Vector<D>,
+}
+
+impl<const D: usize> BodyStats<D> {
+    /// Centre-of-mass velocity, m/s.
+    pub fn com_velocity(&self) -> Vector<D> {
+        self.momentum / self.mass
+    }
+}
+
+/// Per-body statistics of the current state.
+pub fn body_stats<K: Kernel, const D: usize>(solver: &Solver<K, D>) -> Vec<BodyStats<D>> {
+    let p = solver.particles();
+    let mut out: Vec<BodyStats<D>> = (0..solver.bodies().len())
+        .map(|_| BodyStats {
+            max_von_mises: 0.0,
+            max_von_mises_position: Vector::<D>::zeros(),
+            max_sigma_xx: Real::NEG_INFINITY,
+            min_sigma_xx: Real::INFINITY,
+            kinetic_energy: 0.0,
+            strain_energy: 0.0,
+            mass: 0.0,
+            momentum: Vector::<D>::zeros(),
+        })
+        .collect();
+    for i in 0..p.len() {
+        let b = p.body[i] as usize;
+        let s = &mut out[b];
+        let vm = von_mises(&p.stress[i], p.stress_zz[i]);
+        if vm > s.max_von_mises {
+            s.max_von_mises = vm;
+            s.max_von_mises_position = p.position[i];
+        }
+        s.max_sigma_xx = s.max_sigma_xx.max(p.stress[i][(0, 0)]);
+        s.min_sigma_xx = s.min_sigma_xx.min(p.stress[i][(0, 0)]);
+        s.kinetic_energy += 0.5 * p.mass[i] * p.velocity[i].norm_squared();
+        let (ss, tr) = invariants(&p.stress[i], p.stress_zz[i]);
+        s.strain_energy += p.volume(i) * solver.bodies()[b].material.strain_energy_density(ss, tr);
+        s.mass += p.mass[i];
+        s.momentum += p.velocity[i] * p.mass[i];
+    }
+    out
+}
+
+/// von Mises stress of every particle, Pa.
+pub fn von_mises_field<K: Kernel, const D: usize>(solver: &Solver<K, D>) -> Vec<Real> {
+    let p = solver.particles();
+    (0..p.len()).map(|i| von_mises(&p.stress[i], p.stress_zz[i])).collect()
+}

@@ -1,0 +1,100 @@
+//! Stage 1: kernel-gradient correction (CSPM), velocity gradient and density rate.
+//!
+//! Velocity gradient (Imin & Geni 2014 eq. 9, third line, as the rate it is):
+//! `L_i = sum_j V_j (v_j - v_i) (x) grad_i W_ij`.
+//! Corrective SPH (Chen, Beraun & Carney 1999), in the matrix form that reproduces linear fields exactly in any
+//! dimension: with `M_i = sum_j V_j (x_j - x_i) (x) grad_i W_ij`, a linear field `v = A x` gives
+//! `sum_j V_j (v_j - v_i) (x) grad_i W_ij = A M_i`, so `L_i = [sum_j V_j (v_j - v_i) (x) grad_i W_ij] M_i^-1`
+//! is exact at every particle with an invertible `M_i`, surfaces and corners included. Equivalently the corrected
+//! gradient is `B_i^T grad_i W_ij` with `B_i = M_i^-1`, which the momentum equation reuses.
+//! Density: without correction the paper's continuity sum `drho_i/dt = sum_j m_j (v_i - v_j) . grad_i W_ij`;
+//! with it `drho_i/dt = -rho_i tr(L_i)`, the same equation with the corrected divergence.
+
+use super::pair::{KernelRadii, Pair};
+use super::FieldsView;
+use crate::kernel::Kernel;
+use crate::math::{try_inverse, Matrix, Real, Vector};
+use crate::neighbours::NeighbourList;
+use rayon::prelude::*;
+
+/// Below this determinant (of `M_i`, which is the identity for a full support) the correction is not applied:
+/// the particle has too few neighbours for `M_i` to be inverted reliably.
+pub const MIN_CORRECTION_DETERMINANT: Real = 1e-2;
+
+/// Whether a pair of particles of different bodies interacts in this step.
+///
+/// The kernel-radius contact (eq. 13) lets the bodies act as one continuum across the contact; left alone it
+/// would also carry tension and glue them. A pair across bodies is therefore active only while it is closing
+/// (`v_ij . x_ij < 0`) or while the normal stress across it, `e . (sigma_i + sigma_j)/2 . e`, is compressive.
+/// Once the stress across the contact turns tensile and the particles no longer approach, they see each other
+/// no more: the surfaces are free again and the bodies can separate.
+#[inline]
+pub fn contact_pair_active<const D: usize>(
+    x_ij: &Vector<D>,
+    v_ij: &Vector<D>,
+    sigma_i: &Matrix<D>,
+    sigma_j: &Matrix<D>,
+) -> bool {
+    if v_ij.dot(x_ij) < 0.0 {
+        return true;
+    }
+    let normal_stress = x_ij.dot(&((sigma_i + sigma_j) * x_ij));
+    normal_stress < 0.0
+}
+
+/// Outputs of stage 1 for one particle.
+#[derive(Clone, Copy, Debug)]
+pub struct Kinematics<const D: usize> {
+    /// Correction matrix B_i = M_i^-1 (identity when the correction is off or M_i is singular).
+    pub correction: Matrix<D>,
+    /// Velocity gradient L_i, 1/s.
+    pub velocity_gradient: Matrix<D>,
+    /// Density rate, kg/m^3/s.
+    pub density_rate: Real,
+}
+
+/// Stage 1 for particle `i`.
+#[inline]
+pub fn kinematics_of<K: Kernel, const D: usize>(
+    i: usize,
+    f: &FieldsView<'_, D>,
+    neighbours: &NeighbourList,
+    radii: &KernelRadii,
+    correct: bool,
+) -> Kinematics<D> {
+    let (x_i, v_i, b_i) = (f.position[i], f.velocity[i], f.body[i]);
+    let mut m = Matrix::<D>::zeros();
+    let mut g = Matrix::<D>::zeros();
+    let mut continuity = 0.0;
+    for &j in neighbours.of(i) {
+        let j = j as usize;
+        let same = f.body[j] == b_i;
+        let Some(p) = Pair::<D>::new::<K>(&x_i, &f.position[j], same, radii) else { continue };
+        let v_ij = v_i - f.velocity[j];
+        if !same && !contact_pair_active(&p.x_ij, &v_ij, &f.stress[i], &f.stress[j]) {
+            continue;
+        }
+        let v_j = f.mass[j] / f.density[j];
+        m -= (p.x_ij * v_j) * p.grad_w.transpose();
+        g -= (v_ij * v_j) * p.grad_w.transpose();
+        continuity += f.mass[j] * v_ij.dot(&p.grad_w);
+    }
+    if correct {
+        if let Some(b) = try_inverse(&m, MIN_CORRECTION_DETERMINANT) {
+            let l = g * b;
+            return Kinematics { correction: b, velocity_gradient: l, density_rate: -f.density[i] * l.trace() };
+        }
+    }
+    Kinematics { correction: Matrix::<D>::identity(), velocity_gradient: g, density_rate: continuity }
+}
+
+/// Stage 1 for every particle, in parallel; writes `out[i]`.
+pub fn kinematics<K: Kernel, const D: usize>(
+    f: &FieldsView<'_, D>,
+    neighbours: &NeighbourList,
+    radii: &KernelRadii,
+    correct: bool,
+    out: &mut [Kinematics<D>],
+) {
+    out.par_iter_mut().enumerate().for_each(|(i, o)| *o = kinematics_of::<K, D>(i, f, neighbours, radii, correct));
+}

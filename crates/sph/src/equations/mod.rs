@@ -1,0 +1,30 @@
+//! The governing equations, one small unit per equation (Imin & Geni 2014, eqs. 8-10 and 13, corrected).
+//!
+//! Each stage is a gather loop over particles (each particle writes only its own outputs), reading the fields
+//! through a [`FieldsView`]. Stages write rates; only the integrator in [`crate::solver`] changes the state.
+
+pub mod artificial_stress;
+pub mod constitutive;
+pub mod kinematics;
+pub mod momentum;
+pub mod pair;
+pub mod viscosity;
+
+use crate::math::{Matrix, Real, Vector};
+
+/// Read-only view of the particle fields the equations use.
+#[derive(Clone, Copy)]
+pub struct FieldsView<'a, const D: usize> {
+    /// Positions, m.
+    pub position: &'a [Vector<D>],
+    /// Velocities, m/s.
+    pub velocity: &'a [Vector<D>],
+    /// Masses, kg.
+    pub mass: &'a [Real],
+    /// Densities, kg/m^3.
+    pub density: &'a [Real],
+    /// Cauchy stresses (in-plane in 2D), Pa.
+    pub stress: &'a [Matrix<D>],
+    /// Body index of each particle.
+    pub body: &'a [u16],
+}

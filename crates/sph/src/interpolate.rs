@@ -1,0 +1,63 @@
+//! Shepard-normalised SPH interpolation of the fields at arbitrary points (probes, tooth-profile lines):
+//! `f(x) = sum_j V_j f_j W(x - x_j, h) / sum_j V_j W(x - x_j, h)`.
+
+use crate::equations::constitutive::von_mises;
+use crate::kernel::Kernel;
+use crate::math::{Matrix, Real, Vector};
+use crate::neighbours::CellGrid;
+use crate::solver::Solver;
+
+/// Fields interpolated at a point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample<const D: usize> {
+    /// Cauchy stress, Pa.
+    pub stress: Matrix<D>,
+    /// sigma_zz (plane strain), Pa.
+    pub stress_zz: Real,
+    /// von Mises stress of the interpolated tensor, Pa.
+    pub von_mises: Real,
+    /// Velocity, m/s.
+    pub velocity: Vector<D>,
+    /// Shepard sum sum_j V_j W (about 1 inside a body, smaller near its surface).
+    pub shepard: Real,
+}
+
+/// Smallest Shepard sum for a point to count as inside the particles (it is about 1 in the interior).
+pub const MIN_SHEPARD_SUM: Real = 0.1;
+
+/// Interpolates at each point from the particles of `body` (all bodies when `None`); `None` for points that lie
+/// outside the particles (Shepard sum below [`MIN_SHEPARD_SUM`]).
+pub fn interpolate<K: Kernel, const D: usize>(
+    solver: &Solver<K, D>,
+    points: &[Vector<D>],
+    body: Option<u16>,
+) -> Vec<Option<Sample<D>>> {
+    let p = solver.particles();
+    let h = solver.radii().h_body;
+    let support = K::SUPPORT * h;
+    let grid = CellGrid::new(&p.position, support);
+    points
+        .iter()
+        .map(|x| {
+            let mut wsum = 0.0;
+            let mut stress = Matrix::<D>::zeros();
+            let mut szz = 0.0;
+            let mut vel = Vector::<D>::zeros();
+            grid.for_each_within(&p.position, *x, support, |j| {
+                if body.is_some_and(|b| p.body[j] != b) {
+                    return;
+                }
+                let w = p.volume(j) * K::w::<D>((x - p.position[j]).norm(), h);
+                wsum += w;
+                stress += p.stress[j] * w;
+                szz += p.stress_zz[j] * w;
+                vel += p.velocity[j] * w;
+            });
+            (wsum >= MIN_SHEPARD_SUM).then(|| {
+                let stress = stress / wsum;
+                let stress_zz = szz / wsum;
+                Sample { stress, stress_zz, von_mises: von_mises(&stress, stress_zz), velocity: vel / wsum, shepard: wsum }
+            })
+        })
+        .collect()
+}

@@ -1,0 +1,494 @@
+//! The solver: set-up of bodies, the scheme (ordered stages) and the time integrator.
+//!
+//! Integrator: kick-drift-kick leapfrog (velocity Verlet). It is second order, time reversible and symplectic for
+//! the conservative part of the equations, so the total energy of an elastic body oscillates about its initial
+//! value instead of drifting, at the cost of one evaluation of the equations per step:
+//! 1. `v += dt/2 a`; `x += dt v` (with v at the half step),
+//! 2. stage 1 at the new positions with the half-step velocities: correction, velocity gradient, density rate,
+//! 3. `rho += dt drho/dt`, `sigma += dt dsigma/dt` (Jaumann), then stage 2: artificial stress from the new sigma,
+//! 4. stage 3: accelerations; `v += dt/2 a`.
+//! Fixed particles keep zero velocity and their positions; their stress is computed like any other.
+
+use crate::equations::artificial_stress::{artificial_stress_tensor, ArtificialStress};
+use crate::equations::constitutive::{stress_rate, HookeConstants};
+use crate::equations::kinematics::{kinematics, Kinematics};
+use crate::equations::momentum::{accelerations, Acceleration, MomentumInputs, MomentumSettings};
+use crate::equations::pair::KernelRadii;
+use crate::equations::viscosity::ArtificialViscosity;
+use crate::equations::FieldsView;
+use crate::error::{FailureSite, SphError};
+use crate::kernel::Kernel;
+use crate::material::{ElasticMaterial, StressState};
+use crate::math::{Matrix, Real, Vector};
+use crate::neighbours::{CellGrid, NeighbourList};
+use crate::particles::Particles;
+use crate::timestep::TimeStepControl;
+use rayon::prelude::*;
+use std::marker::PhantomData;
+
+/// Numerical settings of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolverSettings {
+    /// Particle spacing dx, m.
+    pub spacing: Real,
+    /// h / dx (paper: 1.2).
+    pub smoothing_ratio: Real,
+    /// Kernel support between bodies in units of dx (paper: 1.0, eq. 13).
+    pub contact_support: Real,
+    /// Courant number of the time step.
+    pub cfl: Real,
+    /// Plane strain, plane stress (2D) or full 3D.
+    pub stress_state: StressState,
+    /// Apply the CSPM kernel-gradient correction.
+    pub correction: bool,
+    /// Use the Jaumann (objective) stress rate; `false` is the paper as printed.
+    pub jaumann: bool,
+    /// Artificial viscosity, or `None`.
+    pub viscosity: Option<ArtificialViscosity>,
+    /// Artificial stress, or `None`.
+    pub artificial_stress: Option<ArtificialStress>,
+    /// Verlet skin of the neighbour list in units of dx: the list is rebuilt after a particle moved half of it.
+    pub neighbour_skin: Real,
+}
+
+impl SolverSettings {
+    /// The paper's settings (Imin & Geni 2014) at spacing `dx`: cubic spline, h = 1.2 dx, contact support 1.0 dx,
+    /// CSPM, Jaumann rate, artificial viscosity (1, 1, 0.01), artificial stress (0.3, 4), CFL 0.3, plane strain.
+    pub fn paper(spacing: Real) -> Self {
+        SolverSettings {
+            spacing,
+            smoothing_ratio: 1.2,
+            contact_support: 1.0,
+            cfl: 0.3,
+            stress_state: StressState::PlaneStrain,
+            correction: true,
+            jaumann: true,
+            viscosity: Some(ArtificialViscosity { alpha: 1.0, beta: 1.0, epsilon: 0.01 }),
+            artificial_stress: Some(ArtificialStress { epsilon: 0.3, exponent: 4.0 }),
+            neighbour_skin: 0.2,
+        }
+    }
+
+    /// Smoothing lengths within and between bodies.
+    pub fn radii(&self) -> KernelRadii {
+        KernelRadii::from_spacing(self.spacing, self.smoothing_ratio, self.contact_support)
+    }
+}
+
+/// One body to be simulated: its particles and material.
+#[derive(Clone, Debug)]
+pub struct BodySetup<const D: usize> {
+    /// Name (for messages and outputs).
+    pub name: String,
+    /// Material.
+    pub material: ElasticMaterial,
+    /// Particle positions, m.
+    pub positions: Vec<Vector<D>>,
+    /// Volume of each particle (dx^D, or dx^2 per metre of thickness in 2D), m^D.
+    pub particle_volume: Real,
+    /// Initial velocity of each particle (empty: at rest), m/s.
+    pub velocities: Vec<Vector<D>>,
+    /// Particles held fixed (empty: none).
+    pub fixed: Vec<bool>,
+}
+
+/// A body as the solver keeps it.
+#[derive(Clone, Debug)]
+pub struct BodyInfo {
+    /// Name.
+    pub name: String,
+    /// Material.
+    pub material: ElasticMaterial,
+    /// Hooke constants for the run's stress state.
+    pub hooke: HookeConstants,
+    /// P-wave speed, m/s.
+    pub sound_speed: Real,
+}
+
+/// The SPH elastic-solid solver for dimension `D` and kernel `K`.
+pub struct Solver<K: Kernel, const D: usize> {
+    settings: SolverSettings,
+    radii: KernelRadii,
+    bodies: Vec<BodyInfo>,
+    sound_speed: Vec<Real>,
+    particles: Particles<D>,
+    neighbours: NeighbourList,
+    list_positions: Vec<Vector<D>>,
+    kin: Vec<Kinematics<D>>,
+    acc: Vec<Acceleration<D>>,
+    art: Vec<Matrix<D>>,
+    clock: TimeStepControl,
+    time: Real,
+    step: u64,
+    rebuilds: u64,
+    kernel: PhantomData<K>,
+}
+
+impl<K: Kernel, const D: usize> Solver<K, D> {
+    /// Sets up a solver; particles are reordered by cell for memory locality (see [`Particles::original_index`]).
+    pub fn new(settings: SolverSettings, bodies: Vec<BodySetup<D>>) -> Result<Self, SphError> {
+        check_settings::<D>(&settings)?;
+        if bodies.len() > u16::MAX as usize {
+            return Err(SphError::InvalidSetup(format!("{} bodies; at most {} are supported", bodies.len(), u16::MAX)));
+        }
+        let mut particles = Particles::<D>::default();
+        let mut infos = Vec::with_capacity(bodies.len());
+        for (b, body) in bodies.iter().enumerate() {
+            let n = body.positions.len();
+            if n == 0 {
+                return Err(SphError::InvalidSetup(format!("body `{}` has no particles", body.name)));
+            }
+            for (what, len) in [("velocities", body.velocities.len()), ("fixed flags", body.fixed.len())] {
+                if len != 0 && len != n {
+                    return Err(SphError::InvalidSetup(format!(
+                        "body `{}`: {len} {what} for {n} particles",
+                        body.name
+                    )));
+                }
+            }
+            let m = body.material;
+            let hooke = HookeConstants {
+                lambda: m.effective_lambda(settings.stress_state),
+                mu: m.shear_modulus(),
+                lambda_3d: m.lame_lambda(),
+                state: settings.stress_state,
+            };
+            infos.push(BodyInfo {
+                name: body.name.clone(),
+                material: m,
+                hooke,
+                sound_speed: m.p_wave_speed(settings.stress_state),
+            });
+            let mass = m.density * body.particle_volume;
+            for k in 0..n {
+                let fixed = body.fixed.get(k).copied().unwrap_or(false);
+                let v = if fixed { Vector::<D>::zeros() } else { body.velocities.get(k).copied().unwrap_or_else(Vector::<D>::zeros) };
+                particles.push(body.positions[k], v, mass, m.density, b as u16, fixed);
+            }
+        }
+        let radii = settings.radii();
+        let order = CellGrid::new(&particles.position, radii.max_support::<K>()).sorted_order();
+        particles.permute(&order);
+        let n = particles.len();
+        let sound_speed = infos.iter().map(|b| b.sound_speed).collect();
+        let zero_kin = Kinematics {
+            correction: Matrix::<D>::identity(),
+            velocity_gradient: Matrix::<D>::zeros(),
+            density_rate: 0.0,
+        };
+        let zero_acc = Acceleration { total: Vector::<D>::zeros(), contact: Vector::<D>::zeros() };
+        let mut clock = TimeStepControl::new(settings.cfl, radii.h_min());
+        clock.set_floor_from(infos.iter().map(|b| b.sound_speed).fold(0.0, Real::max));
+        let mut solver = Solver {
+            clock,
+            settings,
+            radii,
+            bodies: infos,
+            sound_speed,
+            particles,
+            neighbours: NeighbourList::default(),
+            list_positions: Vec::new(),
+            kin: vec![zero_kin; n],
+            acc: vec![zero_acc; n],
+            art: Vec::new(),
+            time: 0.0,
+            step: 0,
+            rebuilds: 0,
+            kernel: PhantomData,
+        };
+        solver.rebuild_neighbours();
+        solver.stage_kinematics();
+        solver.stage_artificial_stress();
+        solver.stage_accelerations();
+        Ok(solver)
+    }
+
+    /// Advances one time step; returns the step size taken.
+    pub fn step(&mut self) -> Result<Real, SphError> {
+        let dt = self.next_dt();
+        if !(dt >= self.clock.floor()) {
+            return Err(SphError::TimeStepCollapsed { dt, floor: self.clock.floor(), step: self.step, time: self.time });
+        }
+        self.kick(0.5 * dt);
+        self.drift(dt)?;
+        if self.needs_rebuild() {
+            self.rebuild_neighbours();
+        }
+        self.stage_kinematics();
+        self.update_density_and_stress(dt);
+        self.stage_artificial_stress();
+        self.stage_accelerations();
+        self.kick(0.5 * dt);
+        self.time += dt;
+        self.step += 1;
+        self.check_finite()?;
+        Ok(dt)
+    }
+
+    /// The time step the next call to [`Solver::step`] will take: CFL on the P-wave speed plus particle speed,
+    /// and the acceleration criterion (see [`TimeStepControl`]).
+    pub fn next_dt(&self) -> Real {
+        let c_max = self.sound_speed.iter().cloned().fold(0.0, Real::max);
+        let (v_max, a_max) = self
+            .particles
+            .velocity
+            .par_iter()
+            .zip(self.acc.par_iter())
+            .zip(self.particles.fixed.par_iter())
+            .filter(|(_, &fixed)| !fixed)
+            .map(|((v, a), _)| (v.norm(), a.total.norm()))
+            .reduce(|| (0.0, 0.0), |x, y| (x.0.max(y.0), x.1.max(y.1)));
+        self.clock.dt(c_max, v_max, a_max)
+    }
+
+    fn kick(&mut self, dt: Real) {
+        let acc = &self.acc;
+        self.particles.velocity.par_iter_mut().zip(self.particles.fixed.par_iter()).zip(acc.par_iter()).for_each(
+            |((v, &fixed), a)| {
+                if !fixed {
+                    *v += a.total * dt;
+                }
+            },
+        );
+    }
+
+    fn drift(&mut self, dt: Real) -> Result<(), SphError> {
+        let h = self.radii.h_body;
+        let p = &mut self.particles;
+        let too_far = p
+            .position
+            .par_iter_mut()
+            .zip(p.velocity.par_iter())
+            .zip(p.fixed.par_iter())
+            .enumerate()
+            .filter_map(|(i, ((x, v), &fixed))| {
+                if fixed {
+                    return None;
+                }
+                *x += v * dt;
+                let d = v.norm() * dt;
+                (d > h).then_some((i, d))
+            })
+            .min_by_key(|&(i, _)| i);
+        if let Some((i, d)) = too_far {
+            return Err(SphError::MovedTooFar { displacement: d, h, site: self.site(i) });
+        }
+        Ok(())
+    }
+
+    fn needs_rebuild(&self) -> bool {
+        let half_skin = 0.5 * self.settings.neighbour_skin * self.settings.spacing;
+        let lim = half_skin * half_skin;
+        self.particles.position.par_iter().zip(self.list_positions.par_iter()).any(|(x, x0)| (x - x0).norm_squared() > lim)
+    }
+
+    fn rebuild_neighbours(&mut self) {
+        let radius = self.radii.max_support::<K>() + self.settings.neighbour_skin * self.settings.spacing;
+        self.neighbours = NeighbourList::build(&self.particles.position, radius);
+        self.list_positions = self.particles.position.clone();
+        self.rebuilds += 1;
+    }
+
+    fn fields(&self) -> FieldsView<'_, D> {
+        let p = &self.particles;
+        FieldsView {
+            position: &p.position,
+            velocity: &p.velocity,
+            mass: &p.mass,
+            density: &p.density,
+            stress: &p.stress,
+            body: &p.body,
+        }
+    }
+
+    fn stage_kinematics(&mut self) {
+        let mut out = std::mem::take(&mut self.kin);
+        kinematics::<K, D>(&self.fields(), &self.neighbours, &self.radii, self.settings.correction, &mut out);
+        self.kin = out;
+    }
+
+    fn update_density_and_stress(&mut self, dt: Real) {
+        let jaumann = self.settings.jaumann;
+        let bodies = &self.bodies;
+        let kin = &self.kin;
+        let p = &mut self.particles;
+        p.density
+            .par_iter_mut()
+            .zip(p.stress.par_iter_mut())
+            .zip(p.stress_zz.par_iter_mut())
+            .zip(p.body.par_iter())
+            .zip(kin.par_iter())
+            .for_each(|((((rho, sigma), szz), &b), k)| {
+                let (rate, rate_zz) = stress_rate(&k.velocity_gradient, sigma, &bodies[b as usize].hooke, jaumann);
+                *rho += dt * k.density_rate;
+                *sigma += rate * dt;
+                *szz += rate_zz * dt;
+            });
+    }
+
+    fn stage_artificial_stress(&mut self) {
+        let Some(art) = self.settings.artificial_stress else {
+            self.art.clear();
+            return;
+        };
+        let p = &self.particles;
+        self.art.resize(p.len(), Matrix::<D>::zeros());
+        self.art
+            .par_iter_mut()
+            .zip(p.stress.par_iter())
+            .zip(p.density.par_iter())
+            .for_each(|((r, s), &rho)| *r = artificial_stress_tensor(s, rho, art.epsilon));
+    }
+
+    fn stage_accelerations(&mut self) {
+        let corrections: Vec<Matrix<D>> = self.kin.iter().map(|k| k.correction).collect();
+        let inputs = MomentumInputs { correction: &corrections, artificial_stress: &self.art, sound_speed: &self.sound_speed };
+        let settings = MomentumSettings {
+            radii: self.radii,
+            viscosity: self.settings.viscosity,
+            artificial_stress: self.settings.artificial_stress,
+            spacing: self.settings.spacing,
+        };
+        let mut out = std::mem::take(&mut self.acc);
+        accelerations::<K, D>(&self.fields(), &inputs, &self.neighbours, &settings, &mut out);
+        self.acc = out;
+    }
+
+    fn check_finite(&self) -> Result<(), SphError> {
+        let p = &self.particles;
+        let bad = (0..p.len()).into_par_iter().find_first(|&i| {
+            !(p.position[i].iter().all(|v| v.is_finite())
+                && p.velocity[i].iter().all(|v| v.is_finite())
+                && p.stress[i].iter().all(|v| v.is_finite())
+                && p.density[i].is_finite()
+                && p.density[i] > 0.0)
+        });
+        match bad {
+            None => Ok(()),
+            Some(i) => {
+                let field = if !p.position[i].iter().all(|v| v.is_finite()) {
+                    "position"
+                } else if !p.velocity[i].iter().all(|v| v.is_finite()) {
+                    "velocity"
+                } else if !p.stress[i].iter().all(|v| v.is_finite()) {
+                    "stress"
+                } else {
+                    "density"
+                };
+                Err(SphError::NonFinite { field, site: self.site(i) })
+            }
+        }
+    }
+
+    fn site(&self, i: usize) -> FailureSite {
+        let p = &self.particles;
+        let mut position = [0.0; 3];
+        for k in 0..D.min(3) {
+            position[k] = p.position[i][k];
+        }
+        FailureSite {
+            step: self.step,
+            time: self.time,
+            particle: p.original_index[i] as usize,
+            body: p.body[i] as usize,
+            position,
+        }
+    }
+
+    /// The particles (read-only).
+    pub fn particles(&self) -> &Particles<D> {
+        &self.particles
+    }
+
+    /// Mutable access to the particles, for setting initial stresses or injecting states in tests. The neighbour
+    /// list and rates are recomputed by [`Solver::refresh`].
+    pub fn particles_mut(&mut self) -> &mut Particles<D> {
+        &mut self.particles
+    }
+
+    /// Recomputes the neighbour list, stage 1 and the accelerations after the particles were changed directly.
+    pub fn refresh(&mut self) {
+        self.rebuild_neighbours();
+        self.stage_kinematics();
+        self.stage_artificial_stress();
+        self.stage_accelerations();
+    }
+
+    /// The bodies.
+    pub fn bodies(&self) -> &[BodyInfo] {
+        &self.bodies
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &SolverSettings {
+        &self.settings
+    }
+
+    /// Smoothing lengths.
+    pub fn radii(&self) -> &KernelRadii {
+        &self.radii
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> Real {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+
+    /// How often the neighbour list was built.
+    pub fn neighbour_rebuilds(&self) -> u64 {
+        self.rebuilds
+    }
+
+    /// The current neighbour list.
+    pub fn neighbours(&self) -> &NeighbourList {
+        &self.neighbours
+    }
+
+    /// Velocity gradient of each particle from the last stage 1, 1/s.
+    pub fn velocity_gradients(&self) -> impl Iterator<Item = &Matrix<D>> + '_ {
+        self.kin.iter().map(|k| &k.velocity_gradient)
+    }
+
+    /// Acceleration of each particle from the last stage 3, m/s^2.
+    pub fn accelerations(&self) -> &[Acceleration<D>] {
+        &self.acc
+    }
+
+    /// Contact force on each body (sum of m_i times the contact part of the acceleration), N (N/m in 2D).
+    pub fn contact_forces(&self) -> Vec<Vector<D>> {
+        let mut f = vec![Vector::<D>::zeros(); self.bodies.len()];
+        let p = &self.particles;
+        for i in 0..p.len() {
+            f[p.body[i] as usize] += self.acc[i].contact * p.mass[i];
+        }
+        f
+    }
+
+    /// A time-step estimate without particle motion: cfl h_min / c_max, s.
+    pub fn nominal_dt(&self) -> Real {
+        let c_max = self.sound_speed.iter().cloned().fold(0.0, Real::max);
+        self.clock.dt(c_max, 0.0, 0.0)
+    }
+}
+
+fn check_settings<const D: usize>(s: &SolverSettings) -> Result<(), SphError> {
+    let bad = |what: &str| Err(SphError::InvalidSetup(what.to_string()));
+    if !(2..=3).contains(&D) {
+        return bad("the solver runs in 2 or 3 dimensions");
+    }
+    if !(s.spacing > 0.0 && s.spacing.is_finite()) {
+        return bad("spacing must be positive");
+    }
+    if !(s.smoothing_ratio > 0.0 && s.contact_support > 0.0 && s.cfl > 0.0 && s.cfl <= 1.0 && s.neighbour_skin >= 0.0) {
+        return bad("smoothing ratio, contact support and skin must be positive and 0 < cfl <= 1");
+    }
+    if (D == 3) != (s.stress_state == StressState::ThreeD) {
+        return bad("3D runs use StressState::ThreeD and 2D runs plane strain or plane stress");
+    }
+    Ok(())
+}
