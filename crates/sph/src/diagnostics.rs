@@ -70,5 +70,7 @@ pub fn body_stats<K: Kernel, const D: usize>(solver: &Solver<K, D>) -> Vec<BodyS
 /// von Mises stress of every particle, Pa.
 pub fn von_mises_field<K: Kernel, const D: usize>(solver: &Solver<K, D>) -> Vec<Real> {
     let p = solver.particles();
-    (0..p.len()).map(|i| von_mises(&p.stress[i], p.stress_zz[i])).collect()
+    (0..p.len())
+        .map(|i| von_mises(&p.stress[i], p.stress_zz[i]))
+        .collect()
 }

@@ -22,7 +22,13 @@ impl std::fmt::Display for FailureSite {
         write!(
             f,
             "particle {} of body {} at ({:.6e}, {:.6e}, {:.6e}) m, step {}, t = {:.6e} s",
-            self.particle, self.body, self.position[0], self.position[1], self.position[2], self.step, self.time
+            self.particle,
+            self.body,
+            self.position[0],
+            self.position[1],
+            self.position[2],
+            self.step,
+            self.time
         )
     }
 }

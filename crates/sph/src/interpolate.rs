@@ -33,7 +33,7 @@ pub fn interpolate<K: Kernel, const D: usize>(
     body: Option<u16>,
 ) -> Vec<Option<Sample<D>>> {
     let p = solver.particles();
-    let h = solver.radii().h_body;
+    let h = solver.radii().h;
     let support = K::SUPPORT * h;
     let grid = CellGrid::new(&p.position, support);
     points
@@ -56,7 +56,13 @@ pub fn interpolate<K: Kernel, const D: usize>(
             (wsum >= MIN_SHEPARD_SUM).then(|| {
                 let stress = stress / wsum;
                 let stress_zz = szz / wsum;
-                Sample { stress, stress_zz, von_mises: von_mises(&stress, stress_zz), velocity: vel / wsum, shepard: wsum }
+                Sample {
+                    stress,
+                    stress_zz,
+                    von_mises: von_mises(&stress, stress_zz),
+                    velocity: vel / wsum,
+                    shepard: wsum,
+                }
             })
         })
         .collect()

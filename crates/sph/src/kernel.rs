@@ -151,9 +151,21 @@ mod tests {
 
     fn check_integrals<K: Kernel>() {
         for h in [0.37, 1.0, 2.5] {
-            assert!((radial_integral::<K, 1>(h) - 1.0).abs() < 1e-9, "{} 1D", K::NAME);
-            assert!((radial_integral::<K, 2>(h) - 1.0).abs() < 1e-9, "{} 2D", K::NAME);
-            assert!((radial_integral::<K, 3>(h) - 1.0).abs() < 1e-9, "{} 3D", K::NAME);
+            assert!(
+                (radial_integral::<K, 1>(h) - 1.0).abs() < 1e-9,
+                "{} 1D",
+                K::NAME
+            );
+            assert!(
+                (radial_integral::<K, 2>(h) - 1.0).abs() < 1e-9,
+                "{} 2D",
+                K::NAME
+            );
+            assert!(
+                (radial_integral::<K, 3>(h) - 1.0).abs() < 1e-9,
+                "{} 3D",
+                K::NAME
+            );
         }
     }
 
@@ -194,6 +206,11 @@ mod tests {
         // f(0) = 2/3, f(1) = 1/6, continuity of f and f' at q = 1.
         assert!((CubicSpline::shape::<2>(0.0) - 2.0 / 3.0).abs() < 1e-15);
         assert!((CubicSpline::shape::<2>(1.0) - 1.0 / 6.0).abs() < 1e-15);
-        assert!((CubicSpline::shape_derivative::<2>(1.0 - 1e-12) - CubicSpline::shape_derivative::<2>(1.0)).abs() < 1e-9);
+        assert!(
+            (CubicSpline::shape_derivative::<2>(1.0 - 1e-12)
+                - CubicSpline::shape_derivative::<2>(1.0))
+            .abs()
+                < 1e-9
+        );
     }
 }

@@ -26,8 +26,11 @@ pub struct ElasticMaterial {
 
 impl ElasticMaterial {
     /// The paper's steel: E = 206 GPa, nu = 0.3, rho = 7870 kg/m^3 (Imin & Geni 2014, sec. 3.5).
-    pub const STEEL: ElasticMaterial =
-        ElasticMaterial { density: 7870.0, youngs_modulus: 206e9, poisson_ratio: 0.3 };
+    pub const STEEL: ElasticMaterial = ElasticMaterial {
+        density: 7870.0,
+        youngs_modulus: 206e9,
+        poisson_ratio: 0.3,
+    };
 
     /// Shear modulus mu = E / (2 (1 + nu)).
     pub fn shear_modulus(&self) -> Real {
@@ -79,7 +82,7 @@ mod tests {
         assert!((cp - 5936.0).abs() < 1.0, "{cp}");
         assert_eq!(cp, s.p_wave_speed(StressState::ThreeD));
         let cps = s.p_wave_speed(StressState::PlaneStress);
-        let expected = (206e9 / (7870.0 * (1.0 - 0.09)) as f64).sqrt();
+        let expected = (206e9_f64 / (7870.0 * (1.0 - 0.09))).sqrt();
         assert!((cps - expected).abs() < 1e-9 * expected);
     }
 

@@ -15,7 +15,8 @@ pub type Matrix<const D: usize> = SMatrix<Real, D, D>;
 /// Inverse of a small matrix by cofactors, or `None` when `|det| <= min_abs_det`.
 pub fn try_inverse<const D: usize>(m: &Matrix<D>, min_abs_det: Real) -> Option<Matrix<D>> {
     let det = determinant(m);
-    if !(det.abs() > min_abs_det) {
+    // NaN determinants fall through to `None` as well.
+    if det.abs().partial_cmp(&min_abs_det) != Some(std::cmp::Ordering::Greater) {
         return None;
     }
     let mut inv = Matrix::<D>::zeros();
@@ -61,7 +62,10 @@ pub fn determinant<const D: usize>(m: &Matrix<D>) -> Real {
 /// Closed form in 1D and 2D, cyclic Jacobi rotations in 3D (converges to machine precision in a few sweeps).
 pub fn symmetric_eigen<const D: usize>(m: &Matrix<D>) -> (Vector<D>, Matrix<D>) {
     match D {
-        1 => (Vector::<D>::from_element(m[(0, 0)]), Matrix::<D>::identity()),
+        1 => (
+            Vector::<D>::from_element(m[(0, 0)]),
+            Matrix::<D>::identity(),
+        ),
         2 => {
             let (a, b, c) = (m[(0, 0)], m[(0, 1)], m[(1, 1)]);
             let theta = 0.5 * (2.0 * b).atan2(a - c);

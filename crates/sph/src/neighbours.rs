@@ -24,7 +24,11 @@ impl NeighbourList {
     pub fn build<const D: usize>(positions: &[Vector<D>], radius: Real) -> Self {
         let n = positions.len();
         if n == 0 {
-            return NeighbourList { offsets: vec![0], indices: Vec::new(), radius };
+            return NeighbourList {
+                offsets: vec![0],
+                indices: Vec::new(),
+                radius,
+            };
         }
         let grid = CellGrid::new(positions, radius);
         let lists: Vec<Vec<u32>> = (0..n)
@@ -50,7 +54,11 @@ impl NeighbourList {
         for l in lists {
             indices.extend_from_slice(&l);
         }
-        NeighbourList { offsets, indices, radius }
+        NeighbourList {
+            offsets,
+            indices,
+            radius,
+        }
     }
 
     /// Neighbours of particle `i`.
@@ -101,7 +109,8 @@ impl<const D: usize> CellGrid<D> {
         }
         let extent = hi - lo;
         let mut cell_size = radius.max(Real::MIN_POSITIVE);
-        let cells_for = |s: Real| -> f64 { (0..D).map(|k| (extent[k] / s).floor() + 1.0).product() };
+        let cells_for =
+            |s: Real| -> f64 { (0..D).map(|k| (extent[k] / s).floor() + 1.0).product() };
         let max_cells = (MAX_CELLS_PER_PARTICLE * n).max(64) as f64;
         while cells_for(cell_size) > max_cells {
             cell_size *= 1.25;
@@ -111,7 +120,13 @@ impl<const D: usize> CellGrid<D> {
             dims[k] = (extent[k] / cell_size).floor() as usize + 1;
         }
         let cell_count: usize = dims.iter().product();
-        let mut grid = CellGrid { origin: lo, cell_size, dims, cell_start: vec![0; cell_count + 1], sorted: vec![0; n] };
+        let mut grid = CellGrid {
+            origin: lo,
+            cell_size,
+            dims,
+            cell_start: vec![0; cell_count + 1],
+            sorted: vec![0; n],
+        };
         let cells: Vec<usize> = positions.iter().map(|p| grid.cell_of(p)).collect();
         for &c in &cells {
             grid.cell_start[c + 1] += 1;
@@ -161,7 +176,9 @@ impl<const D: usize> CellGrid<D> {
         let mut cur = lo;
         loop {
             let cell = self.linear(&cur);
-            for &j in &self.sorted[self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize] {
+            for &j in
+                &self.sorted[self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize]
+            {
                 f(j as usize);
             }
             // Odometer increment with the first axis fastest, matching `linear`'s layout.
@@ -187,7 +204,13 @@ impl<const D: usize> CellGrid<D> {
     }
 
     /// Calls `f(j)` for every particle within `radius` (at most the grid's cell size) of an arbitrary point.
-    pub fn for_each_within(&self, positions: &[Vector<D>], p: Vector<D>, radius: Real, mut f: impl FnMut(usize)) {
+    pub fn for_each_within(
+        &self,
+        positions: &[Vector<D>],
+        p: Vector<D>,
+        radius: Real,
+        mut f: impl FnMut(usize),
+    ) {
         debug_assert!(radius <= self.cell_size * (1.0 + 1e-12));
         self.for_each_candidate(p, |j| {
             if (positions[j] - p).norm_squared() < radius * radius {
@@ -204,15 +227,21 @@ mod tests {
     fn pseudo_random_points<const D: usize>(n: usize, seed: u64) -> Vec<Vector<D>> {
         let mut s = seed;
         let mut next = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((s >> 11) as f64) / ((1u64 << 53) as f64)
         };
-        (0..n).map(|_| Vector::<D>::from_fn(|_, _| next())).collect()
+        (0..n)
+            .map(|_| Vector::<D>::from_fn(|_, _| next()))
+            .collect()
     }
 
     fn brute_force<const D: usize>(p: &[Vector<D>], i: usize, r: Real) -> Vec<u32> {
-        let mut v: Vec<u32> =
-            (0..p.len()).filter(|&j| j != i && (p[j] - p[i]).norm_squared() < r * r).map(|j| j as u32).collect();
+        let mut v: Vec<u32> = (0..p.len())
+            .filter(|&j| j != i && (p[j] - p[i]).norm_squared() < r * r)
+            .map(|j| j as u32)
+            .collect();
         v.sort();
         v
     }
@@ -238,7 +267,11 @@ mod tests {
     fn exact_radius_is_excluded_and_nearby_included() {
         // Pairs at exactly r are outside (strict <); at r(1 - 1e-4) inside; at r(1 + 1e-4) outside.
         let r = 0.5;
-        for (d, inside) in [(r, false), (r * (1.0 - 1e-4), true), (r * (1.0 + 1e-4), false)] {
+        for (d, inside) in [
+            (r, false),
+            (r * (1.0 - 1e-4), true),
+            (r * (1.0 + 1e-4), false),
+        ] {
             let p = vec![Vector::<2>::new(0.1, 0.2), Vector::<2>::new(0.1 + d, 0.2)];
             let list = NeighbourList::build(&p, r);
             assert_eq!(list.of(0).len() == 1, inside, "distance {d}");
@@ -247,7 +280,10 @@ mod tests {
 
     #[test]
     fn sparse_sets_keep_grid_small() {
-        let p = vec![Vector::<3>::new(0.0, 0.0, 0.0), Vector::<3>::new(1000.0, 1000.0, 1000.0)];
+        let p = vec![
+            Vector::<3>::new(0.0, 0.0, 0.0),
+            Vector::<3>::new(1000.0, 1000.0, 1000.0),
+        ];
         let list = NeighbourList::build(&p, 1e-3);
         assert_eq!(list.pair_count(), 0);
     }

@@ -21,6 +21,10 @@ pub struct Particles<const D: usize> {
     pub body: Vec<u16>,
     /// Velocity held at zero (boundary condition, Imin & Geni 2014 eq. 12).
     pub fixed: Vec<bool>,
+    /// Depth below the body's surface in the initial configuration, m (0 on the surface).
+    pub depth: Vec<Real>,
+    /// Outward unit normal of the body's surface near the particle (zero deep inside).
+    pub normal: Vec<Vector<D>>,
     /// Index of the particle in the order it was given to the solver.
     pub original_index: Vec<u32>,
 }
@@ -47,7 +51,11 @@ impl<const D: usize> Particles<D> {
         fn apply<T: Clone>(v: &mut Vec<T>, order: &[u32]) {
             *v = order.iter().map(|&k| v[k as usize].clone()).collect();
         }
-        assert_eq!(order.len(), self.len(), "a permutation must cover every particle");
+        assert_eq!(
+            order.len(),
+            self.len(),
+            "a permutation must cover every particle"
+        );
         apply(&mut self.position, order);
         apply(&mut self.velocity, order);
         apply(&mut self.mass, order);
@@ -56,11 +64,21 @@ impl<const D: usize> Particles<D> {
         apply(&mut self.stress_zz, order);
         apply(&mut self.body, order);
         apply(&mut self.fixed, order);
+        apply(&mut self.depth, order);
+        apply(&mut self.normal, order);
         apply(&mut self.original_index, order);
     }
 
     /// Appends one particle at rest with zero stress.
-    pub fn push(&mut self, position: Vector<D>, velocity: Vector<D>, mass: Real, density: Real, body: u16, fixed: bool) {
+    pub fn push(
+        &mut self,
+        position: Vector<D>,
+        velocity: Vector<D>,
+        mass: Real,
+        density: Real,
+        body: u16,
+        fixed: bool,
+    ) {
         self.original_index.push(self.len() as u32);
         self.position.push(position);
         self.velocity.push(velocity);
@@ -70,6 +88,8 @@ impl<const D: usize> Particles<D> {
         self.stress_zz.push(0.0);
         self.body.push(body);
         self.fixed.push(fixed);
+        self.depth.push(0.0);
+        self.normal.push(Vector::<D>::zeros());
     }
 }
 
@@ -81,7 +101,14 @@ mod tests {
     fn permute_moves_every_field_together() {
         let mut p = Particles::<2>::default();
         for k in 0..4 {
-            p.push(Vector::<2>::new(k as f64, 0.0), Vector::<2>::new(0.0, k as f64), k as f64 + 1.0, 10.0, k, k == 2);
+            p.push(
+                Vector::<2>::new(k as f64, 0.0),
+                Vector::<2>::new(0.0, k as f64),
+                k as f64 + 1.0,
+                10.0,
+                k,
+                k == 2,
+            );
         }
         p.stress[3][(0, 1)] = 7.0;
         p.permute(&[3, 2, 1, 0]);

@@ -7,6 +7,7 @@
 //! 2. stage 1 at the new positions with the half-step velocities: correction, velocity gradient, density rate,
 //! 3. `rho += dt drho/dt`, `sigma += dt dsigma/dt` (Jaumann), then stage 2: artificial stress from the new sigma,
 //! 4. stage 3: accelerations; `v += dt/2 a`.
+//!
 //! Fixed particles keep zero velocity and their positions; their stress is computed like any other.
 
 use crate::equations::artificial_stress::{artificial_stress_tensor, ArtificialStress};
@@ -33,8 +34,8 @@ pub struct SolverSettings {
     pub spacing: Real,
     /// h / dx (paper: 1.2).
     pub smoothing_ratio: Real,
-    /// Kernel support between bodies in units of dx (paper: 1.0, eq. 13).
-    pub contact_support: Real,
+    /// Cut-off of the interaction between bodies in units of dx (paper: 1.0, eq. 13).
+    pub contact_radius: Real,
     /// Courant number of the time step.
     pub cfl: Real,
     /// Plane strain, plane stress (2D) or full 3D.
@@ -58,20 +59,27 @@ impl SolverSettings {
         SolverSettings {
             spacing,
             smoothing_ratio: 1.2,
-            contact_support: 1.0,
+            contact_radius: 1.0,
             cfl: 0.3,
             stress_state: StressState::PlaneStrain,
             correction: true,
             jaumann: true,
-            viscosity: Some(ArtificialViscosity { alpha: 1.0, beta: 1.0, epsilon: 0.01 }),
-            artificial_stress: Some(ArtificialStress { epsilon: 0.3, exponent: 4.0 }),
+            viscosity: Some(ArtificialViscosity {
+                alpha: 1.0,
+                beta: 1.0,
+                epsilon: 0.01,
+            }),
+            artificial_stress: Some(ArtificialStress {
+                epsilon: 0.3,
+                exponent: 4.0,
+            }),
             neighbour_skin: 0.2,
         }
     }
 
     /// Smoothing lengths within and between bodies.
     pub fn radii(&self) -> KernelRadii {
-        KernelRadii::from_spacing(self.spacing, self.smoothing_ratio, self.contact_support)
+        KernelRadii::from_spacing(self.spacing, self.smoothing_ratio, self.contact_radius)
     }
 }
 
@@ -90,6 +98,8 @@ pub struct BodySetup<const D: usize> {
     pub velocities: Vec<Vector<D>>,
     /// Particles held fixed (empty: none).
     pub fixed: Vec<bool>,
+    /// Particles on the body's surface (empty: detected from the lattice, see [`detect_surface`]).
+    pub surface: Vec<bool>,
 }
 
 /// A body as the solver keeps it.
@@ -129,16 +139,28 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
     pub fn new(settings: SolverSettings, bodies: Vec<BodySetup<D>>) -> Result<Self, SphError> {
         check_settings::<D>(&settings)?;
         if bodies.len() > u16::MAX as usize {
-            return Err(SphError::InvalidSetup(format!("{} bodies; at most {} are supported", bodies.len(), u16::MAX)));
+            return Err(SphError::InvalidSetup(format!(
+                "{} bodies; at most {} are supported",
+                bodies.len(),
+                u16::MAX
+            )));
         }
         let mut particles = Particles::<D>::default();
         let mut infos = Vec::with_capacity(bodies.len());
         for (b, body) in bodies.iter().enumerate() {
             let n = body.positions.len();
             if n == 0 {
-                return Err(SphError::InvalidSetup(format!("body `{}` has no particles", body.name)));
+                return Err(SphError::InvalidSetup(format!(
+                    "body `{}` has no particles",
+                    body.name
+                )));
             }
-            for (what, len) in [("velocities", body.velocities.len()), ("fixed flags", body.fixed.len())] {
+            let lens = [
+                ("velocities", body.velocities.len()),
+                ("fixed flags", body.fixed.len()),
+                ("surface flags", body.surface.len()),
+            ];
+            for (what, len) in lens {
                 if len != 0 && len != n {
                     return Err(SphError::InvalidSetup(format!(
                         "body `{}`: {len} {what} for {n} particles",
@@ -162,13 +184,26 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
             let mass = m.density * body.particle_volume;
             for k in 0..n {
                 let fixed = body.fixed.get(k).copied().unwrap_or(false);
-                let v = if fixed { Vector::<D>::zeros() } else { body.velocities.get(k).copied().unwrap_or_else(Vector::<D>::zeros) };
+                let v = if fixed {
+                    Vector::<D>::zeros()
+                } else {
+                    body.velocities
+                        .get(k)
+                        .copied()
+                        .unwrap_or_else(Vector::<D>::zeros)
+                };
                 particles.push(body.positions[k], v, mass, m.density, b as u16, fixed);
             }
         }
         let radii = settings.radii();
+        let given_surface: Vec<Option<bool>> = bodies
+            .iter()
+            .flat_map(|b| (0..b.positions.len()).map(move |k| b.surface.get(k).copied()))
+            .collect();
         let order = CellGrid::new(&particles.position, radii.max_support::<K>()).sorted_order();
         particles.permute(&order);
+        let given_surface: Vec<Option<bool>> =
+            order.iter().map(|&k| given_surface[k as usize]).collect();
         let n = particles.len();
         let sound_speed = infos.iter().map(|b| b.sound_speed).collect();
         let zero_kin = Kinematics {
@@ -176,8 +211,11 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
             velocity_gradient: Matrix::<D>::zeros(),
             density_rate: 0.0,
         };
-        let zero_acc = Acceleration { total: Vector::<D>::zeros(), contact: Vector::<D>::zeros() };
-        let mut clock = TimeStepControl::new(settings.cfl, radii.h_min());
+        let zero_acc = Acceleration {
+            total: Vector::<D>::zeros(),
+            contact: Vector::<D>::zeros(),
+        };
+        let mut clock = TimeStepControl::new(settings.cfl, radii.h);
         clock.set_floor_from(infos.iter().map(|b| b.sound_speed).fold(0.0, Real::max));
         let mut solver = Solver {
             clock,
@@ -197,6 +235,23 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
             kernel: PhantomData,
         };
         solver.rebuild_neighbours();
+        let detected = detect_surface(
+            &solver.particles,
+            &solver.neighbours,
+            solver.settings.spacing,
+        );
+        let surface: Vec<bool> = given_surface
+            .iter()
+            .zip(&detected)
+            .map(|(g, d)| g.unwrap_or(*d))
+            .collect();
+        solver.particles.depth = surface_depth(
+            &solver.particles,
+            &solver.neighbours,
+            &surface,
+            radii.max_support::<K>(),
+        );
+        solver.update_normals();
         solver.stage_kinematics();
         solver.stage_artificial_stress();
         solver.stage_accelerations();
@@ -206,8 +261,13 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
     /// Advances one time step; returns the step size taken.
     pub fn step(&mut self) -> Result<Real, SphError> {
         let dt = self.next_dt();
-        if !(dt >= self.clock.floor()) {
-            return Err(SphError::TimeStepCollapsed { dt, floor: self.clock.floor(), step: self.step, time: self.time });
+        if dt.is_nan() || dt < self.clock.floor() {
+            return Err(SphError::TimeStepCollapsed {
+                dt,
+                floor: self.clock.floor(),
+                step: self.step,
+                time: self.time,
+            });
         }
         self.kick(0.5 * dt);
         self.drift(dt)?;
@@ -223,6 +283,39 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
         self.step += 1;
         self.check_finite()?;
         Ok(dt)
+    }
+
+    /// Advances by `dt` with a prescribed motion instead of the momentum equation: `motion(x)` is the new position
+    /// of a particle now at `x`. Density and stress are updated from the SPH velocity gradient as in
+    /// [`Solver::step`], with the step's mean velocity `(x_new - x)/dt` evaluated at the midpoint positions, which
+    /// makes the discrete velocity gradient of a rigid rotation exactly skew (Hughes & Winget 1980). Used to check
+    /// the kinematics and the stress update (objectivity) in isolation.
+    pub fn prescribed_step(&mut self, dt: Real, motion: impl Fn(&Vector<D>) -> Vector<D> + Sync) {
+        let p = &mut self.particles;
+        let new_positions: Vec<Vector<D>> = p
+            .position
+            .par_iter_mut()
+            .zip(p.velocity.par_iter_mut())
+            .zip(p.fixed.par_iter())
+            .map(|((x, v), &fixed)| {
+                if fixed {
+                    *v = Vector::<D>::zeros();
+                    return *x;
+                }
+                let next = motion(x);
+                *v = (next - *x) / dt;
+                *x = (*x + next) * 0.5;
+                next
+            })
+            .collect();
+        if self.needs_rebuild() {
+            self.rebuild_neighbours();
+        }
+        self.stage_kinematics();
+        self.update_density_and_stress(dt);
+        self.particles.position = new_positions;
+        self.time += dt;
+        self.step += 1;
     }
 
     /// The time step the next call to [`Solver::step`] will take: CFL on the P-wave speed plus particle speed,
@@ -243,17 +336,20 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
 
     fn kick(&mut self, dt: Real) {
         let acc = &self.acc;
-        self.particles.velocity.par_iter_mut().zip(self.particles.fixed.par_iter()).zip(acc.par_iter()).for_each(
-            |((v, &fixed), a)| {
+        self.particles
+            .velocity
+            .par_iter_mut()
+            .zip(self.particles.fixed.par_iter())
+            .zip(acc.par_iter())
+            .for_each(|((v, &fixed), a)| {
                 if !fixed {
                     *v += a.total * dt;
                 }
-            },
-        );
+            });
     }
 
     fn drift(&mut self, dt: Real) -> Result<(), SphError> {
-        let h = self.radii.h_body;
+        let h = self.radii.h;
         let p = &mut self.particles;
         let too_far = p
             .position
@@ -271,7 +367,11 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
             })
             .min_by_key(|&(i, _)| i);
         if let Some((i, d)) = too_far {
-            return Err(SphError::MovedTooFar { displacement: d, h, site: self.site(i) });
+            return Err(SphError::MovedTooFar {
+                displacement: d,
+                h,
+                site: self.site(i),
+            });
         }
         Ok(())
     }
@@ -279,14 +379,55 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
     fn needs_rebuild(&self) -> bool {
         let half_skin = 0.5 * self.settings.neighbour_skin * self.settings.spacing;
         let lim = half_skin * half_skin;
-        self.particles.position.par_iter().zip(self.list_positions.par_iter()).any(|(x, x0)| (x - x0).norm_squared() > lim)
+        self.particles
+            .position
+            .par_iter()
+            .zip(self.list_positions.par_iter())
+            .any(|(x, x0)| (x - x0).norm_squared() > lim)
     }
 
     fn rebuild_neighbours(&mut self) {
-        let radius = self.radii.max_support::<K>() + self.settings.neighbour_skin * self.settings.spacing;
+        let radius =
+            self.radii.max_support::<K>() + self.settings.neighbour_skin * self.settings.spacing;
         self.neighbours = NeighbourList::build(&self.particles.position, radius);
         self.list_positions = self.particles.position.clone();
         self.rebuilds += 1;
+        if self.rebuilds > 1 {
+            self.update_normals();
+        }
+    }
+
+    /// Outward surface normals `n_i = -sum_j V_j grad_i W_ij / |...|` over the particle's own body (the kernel
+    /// gradient sum vanishes inside a full support and points inwards near a surface); zero where the sum is
+    /// below 1% of 1/h. Recomputed whenever the neighbour list is rebuilt, which follows the body's motion.
+    fn update_normals(&mut self) {
+        let p = &self.particles;
+        let h = self.radii.h;
+        let nb = &self.neighbours;
+        let normals: Vec<Vector<D>> = (0..p.len())
+            .into_par_iter()
+            .map(|i| {
+                let mut g = Vector::<D>::zeros();
+                for &j in nb.of(i) {
+                    let j = j as usize;
+                    if p.body[j] != p.body[i] {
+                        continue;
+                    }
+                    let x_ij = p.position[i] - p.position[j];
+                    let r = x_ij.norm();
+                    if r > 0.0 && r < K::SUPPORT * h {
+                        g += x_ij * (p.volume(j) * K::dw_dr::<D>(r, h) / r);
+                    }
+                }
+                let len = g.norm();
+                if len * h > 1e-2 {
+                    -g / len
+                } else {
+                    Vector::<D>::zeros()
+                }
+            })
+            .collect();
+        self.particles.normal = normals;
     }
 
     fn fields(&self) -> FieldsView<'_, D> {
@@ -298,12 +439,20 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
             density: &p.density,
             stress: &p.stress,
             body: &p.body,
+            depth: &p.depth,
+            normal: &p.normal,
         }
     }
 
     fn stage_kinematics(&mut self) {
         let mut out = std::mem::take(&mut self.kin);
-        kinematics::<K, D>(&self.fields(), &self.neighbours, &self.radii, self.settings.correction, &mut out);
+        kinematics::<K, D>(
+            &self.fields(),
+            &self.neighbours,
+            &self.radii,
+            self.settings.correction,
+            &mut out,
+        );
         self.kin = out;
     }
 
@@ -319,7 +468,12 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
             .zip(p.body.par_iter())
             .zip(kin.par_iter())
             .for_each(|((((rho, sigma), szz), &b), k)| {
-                let (rate, rate_zz) = stress_rate(&k.velocity_gradient, sigma, &bodies[b as usize].hooke, jaumann);
+                let (rate, rate_zz) = stress_rate(
+                    &k.velocity_gradient,
+                    sigma,
+                    &bodies[b as usize].hooke,
+                    jaumann,
+                );
                 *rho += dt * k.density_rate;
                 *sigma += rate * dt;
                 *szz += rate_zz * dt;
@@ -342,7 +496,11 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
 
     fn stage_accelerations(&mut self) {
         let corrections: Vec<Matrix<D>> = self.kin.iter().map(|k| k.correction).collect();
-        let inputs = MomentumInputs { correction: &corrections, artificial_stress: &self.art, sound_speed: &self.sound_speed };
+        let inputs = MomentumInputs {
+            correction: &corrections,
+            artificial_stress: &self.art,
+            sound_speed: &self.sound_speed,
+        };
         let settings = MomentumSettings {
             radii: self.radii,
             viscosity: self.settings.viscosity,
@@ -350,7 +508,13 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
             spacing: self.settings.spacing,
         };
         let mut out = std::mem::take(&mut self.acc);
-        accelerations::<K, D>(&self.fields(), &inputs, &self.neighbours, &settings, &mut out);
+        accelerations::<K, D>(
+            &self.fields(),
+            &inputs,
+            &self.neighbours,
+            &settings,
+            &mut out,
+        );
         self.acc = out;
     }
 
@@ -375,7 +539,10 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
                 } else {
                     "density"
                 };
-                Err(SphError::NonFinite { field, site: self.site(i) })
+                Err(SphError::NonFinite {
+                    field,
+                    site: self.site(i),
+                })
             }
         }
     }
@@ -383,8 +550,8 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
     fn site(&self, i: usize) -> FailureSite {
         let p = &self.particles;
         let mut position = [0.0; 3];
-        for k in 0..D.min(3) {
-            position[k] = p.position[i][k];
+        for (k, c) in p.position[i].iter().take(3).enumerate() {
+            position[k] = *c;
         }
         FailureSite {
             step: self.step,
@@ -476,6 +643,64 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
     }
 }
 
+/// Lattice neighbours within 1.5 dx of a particle inside a square (2D: 8) or cubic (3D: 18) lattice.
+fn interior_lattice_neighbours(dim: usize) -> usize {
+    if dim == 2 {
+        8
+    } else {
+        18
+    }
+}
+
+/// Marks the particles with fewer neighbours of their own body within 1.5 dx than a lattice particle inside
+/// the body has: the surface layer of a body sampled on a square or cubic lattice.
+pub fn detect_surface<const D: usize>(
+    p: &Particles<D>,
+    neighbours: &NeighbourList,
+    spacing: Real,
+) -> Vec<bool> {
+    let r2 = (1.5 * spacing).powi(2);
+    let full = interior_lattice_neighbours(D);
+    (0..p.len())
+        .into_par_iter()
+        .map(|i| {
+            let count = neighbours
+                .of(i)
+                .iter()
+                .filter(|&&j| {
+                    p.body[j as usize] == p.body[i]
+                        && (p.position[j as usize] - p.position[i]).norm_squared() < r2
+                })
+                .count();
+            count < full
+        })
+        .collect()
+}
+
+/// Distance of each particle to the nearest surface particle of its own body (0 on the surface), capped at `cap`.
+fn surface_depth<const D: usize>(
+    p: &Particles<D>,
+    neighbours: &NeighbourList,
+    surface: &[bool],
+    cap: Real,
+) -> Vec<Real> {
+    (0..p.len())
+        .into_par_iter()
+        .map(|i| {
+            if surface[i] {
+                return 0.0;
+            }
+            neighbours
+                .of(i)
+                .iter()
+                .map(|&j| j as usize)
+                .filter(|&j| surface[j] && p.body[j] == p.body[i])
+                .map(|j| (p.position[j] - p.position[i]).norm())
+                .fold(cap, Real::min)
+        })
+        .collect()
+}
+
 fn check_settings<const D: usize>(s: &SolverSettings) -> Result<(), SphError> {
     let bad = |what: &str| Err(SphError::InvalidSetup(what.to_string()));
     if !(2..=3).contains(&D) {
@@ -484,7 +709,12 @@ fn check_settings<const D: usize>(s: &SolverSettings) -> Result<(), SphError> {
     if !(s.spacing > 0.0 && s.spacing.is_finite()) {
         return bad("spacing must be positive");
     }
-    if !(s.smoothing_ratio > 0.0 && s.contact_support > 0.0 && s.cfl > 0.0 && s.cfl <= 1.0 && s.neighbour_skin >= 0.0) {
+    if !(s.smoothing_ratio > 0.0
+        && s.contact_radius > 0.0
+        && s.cfl > 0.0
+        && s.cfl <= 1.0
+        && s.neighbour_skin >= 0.0)
+    {
         return bad("smoothing ratio, contact support and skin must be positive and 0 < cfl <= 1");
     }
     if (D == 3) != (s.stress_state == StressState::ThreeD) {

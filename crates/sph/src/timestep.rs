@@ -23,7 +23,11 @@ impl TimeStepControl {
     /// The time step for the largest sound speed, particle speed and acceleration.
     pub fn dt(&self, c_max: Real, v_max: Real, a_max: Real) -> Real {
         let dt_cfl = self.cfl * self.h / (c_max + v_max);
-        let dt_acc = if a_max > 0.0 { self.cfl * (self.h / a_max).sqrt() } else { Real::INFINITY };
+        let dt_acc = if a_max > 0.0 {
+            self.cfl * (self.h / a_max).sqrt()
+        } else {
+            Real::INFINITY
+        };
         dt_cfl.min(dt_acc)
     }
 

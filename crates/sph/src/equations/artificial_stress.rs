@@ -17,12 +17,22 @@ pub struct ArtificialStress {
 
 /// The artificial stress tensor R of a particle (already divided by rho^2).
 #[inline]
-pub fn artificial_stress_tensor<const D: usize>(sigma: &Matrix<D>, rho: Real, epsilon: Real) -> Matrix<D> {
+pub fn artificial_stress_tensor<const D: usize>(
+    sigma: &Matrix<D>,
+    rho: Real,
+    epsilon: Real,
+) -> Matrix<D> {
     let (l, q) = symmetric_eigen(sigma);
     if l.iter().all(|&s| s <= 0.0) {
         return Matrix::<D>::zeros();
     }
-    let r = l.map(|s| if s > 0.0 { -epsilon * s / (rho * rho) } else { 0.0 });
+    let r = l.map(|s| {
+        if s > 0.0 {
+            -epsilon * s / (rho * rho)
+        } else {
+            0.0
+        }
+    });
     q * Matrix::<D>::from_diagonal(&r) * q.transpose()
 }
 
@@ -36,6 +46,9 @@ mod tests {
         let r = artificial_stress_tensor(&sigma, 7870.0, 0.3);
         assert!((r[(0, 0)] + 0.3 * 2e8 / (7870.0f64 * 7870.0)).abs() < 1e-12 * r[(0, 0)].abs());
         assert!(r[(1, 1)].abs() < 1e-9 * r[(0, 0)].abs());
-        assert_eq!(artificial_stress_tensor(&(-sigma.abs()), 7870.0, 0.3), Matrix::<2>::zeros());
+        assert_eq!(
+            artificial_stress_tensor(&(-sigma.abs()), 7870.0, 0.3),
+            Matrix::<2>::zeros()
+        );
     }
 }

@@ -52,14 +52,17 @@ pub fn von_mises<const D: usize>(sigma: &Matrix<D>, sigma_zz: Real) -> Real {
     let (s, _) = full_3d(sigma, sigma_zz);
     let (xx, yy, zz) = (s[0], s[1], s[2]);
     let (xy, yz, zx) = (s[3], s[4], s[5]);
-    (0.5 * ((xx - yy).powi(2) + (yy - zz).powi(2) + (zz - xx).powi(2)) + 3.0 * (xy * xy + yz * yz + zx * zx)).sqrt()
+    (0.5 * ((xx - yy).powi(2) + (yy - zz).powi(2) + (zz - xx).powi(2))
+        + 3.0 * (xy * xy + yz * yz + zx * zx))
+        .sqrt()
 }
 
 /// `(sigma:sigma, tr sigma)` of the full 3D stress (for the strain energy).
 #[inline]
 pub fn invariants<const D: usize>(sigma: &Matrix<D>, sigma_zz: Real) -> (Real, Real) {
     let (s, tr) = full_3d(sigma, sigma_zz);
-    let ss = s[0] * s[0] + s[1] * s[1] + s[2] * s[2] + 2.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]);
+    let ss =
+        s[0] * s[0] + s[1] * s[1] + s[2] * s[2] + 2.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]);
     (ss, tr)
 }
 
@@ -68,8 +71,22 @@ pub fn invariants<const D: usize>(sigma: &Matrix<D>, sigma_zz: Real) -> (Real, R
 pub fn full_3d<const D: usize>(sigma: &Matrix<D>, sigma_zz: Real) -> ([Real; 6], Real) {
     let v = match D {
         1 => [sigma[(0, 0)], 0.0, 0.0, 0.0, 0.0, 0.0],
-        2 => [sigma[(0, 0)], sigma[(1, 1)], sigma_zz, sigma[(0, 1)], 0.0, 0.0],
-        _ => [sigma[(0, 0)], sigma[(1, 1)], sigma[(2, 2)], sigma[(0, 1)], sigma[(1, 2)], sigma[(2, 0)]],
+        2 => [
+            sigma[(0, 0)],
+            sigma[(1, 1)],
+            sigma_zz,
+            sigma[(0, 1)],
+            0.0,
+            0.0,
+        ],
+        _ => [
+            sigma[(0, 0)],
+            sigma[(1, 1)],
+            sigma[(2, 2)],
+            sigma[(0, 1)],
+            sigma[(1, 2)],
+            sigma[(2, 0)],
+        ],
     };
     (v, v[0] + v[1] + v[2])
 }
@@ -81,7 +98,12 @@ mod tests {
 
     fn steel(state: StressState) -> HookeConstants {
         let m = ElasticMaterial::STEEL;
-        HookeConstants { lambda: m.effective_lambda(state), mu: m.shear_modulus(), lambda_3d: m.lame_lambda(), state }
+        HookeConstants {
+            lambda: m.effective_lambda(state),
+            mu: m.shear_modulus(),
+            lambda_3d: m.lame_lambda(),
+            state,
+        }
     }
 
     #[test]

@@ -69,7 +69,10 @@ pub fn kinematics_of<K: Kernel, const D: usize>(
     for &j in neighbours.of(i) {
         let j = j as usize;
         let same = f.body[j] == b_i;
-        let Some(p) = Pair::<D>::new::<K>(&x_i, &f.position[j], same, radii) else { continue };
+        let Some(p) = Pair::<D>::new::<K>(&x_i, &f.position[j], same, radii, |x| f.gap(i, j, x))
+        else {
+            continue;
+        };
         let v_ij = v_i - f.velocity[j];
         if !same && !contact_pair_active(&p.x_ij, &v_ij, &f.stress[i], &f.stress[j]) {
             continue;
@@ -82,10 +85,18 @@ pub fn kinematics_of<K: Kernel, const D: usize>(
     if correct {
         if let Some(b) = try_inverse(&m, MIN_CORRECTION_DETERMINANT) {
             let l = g * b;
-            return Kinematics { correction: b, velocity_gradient: l, density_rate: -f.density[i] * l.trace() };
+            return Kinematics {
+                correction: b,
+                velocity_gradient: l,
+                density_rate: -f.density[i] * l.trace(),
+            };
         }
     }
-    Kinematics { correction: Matrix::<D>::identity(), velocity_gradient: g, density_rate: continuity }
+    Kinematics {
+        correction: Matrix::<D>::identity(),
+        velocity_gradient: g,
+        density_rate: continuity,
+    }
 }
 
 /// Stage 1 for every particle, in parallel; writes `out[i]`.
@@ -96,5 +107,7 @@ pub fn kinematics<K: Kernel, const D: usize>(
     correct: bool,
     out: &mut [Kinematics<D>],
 ) {
-    out.par_iter_mut().enumerate().for_each(|(i, o)| *o = kinematics_of::<K, D>(i, f, neighbours, radii, correct));
+    out.par_iter_mut()
+        .enumerate()
+        .for_each(|(i, o)| *o = kinematics_of::<K, D>(i, f, neighbours, radii, correct));
 }

@@ -12,6 +12,20 @@ pub mod viscosity;
 
 use crate::math::{Matrix, Real, Vector};
 
+impl<const D: usize> FieldsView<'_, D> {
+    /// Surface gap of particles `i` and `j` of different bodies at separation `x_ij`.
+    #[inline]
+    pub fn gap(&self, i: usize, j: usize, x_ij: &Vector<D>) -> Real {
+        pair::surface_gap(
+            x_ij,
+            &self.normal[i],
+            &self.normal[j],
+            self.depth[i],
+            self.depth[j],
+        )
+    }
+}
+
 /// Read-only view of the particle fields the equations use.
 #[derive(Clone, Copy)]
 pub struct FieldsView<'a, const D: usize> {
@@ -27,4 +41,8 @@ pub struct FieldsView<'a, const D: usize> {
     pub stress: &'a [Matrix<D>],
     /// Body index of each particle.
     pub body: &'a [u16],
+    /// Depth of each particle below its body's surface, m (see [`pair::surface_gap`]).
+    pub depth: &'a [Real],
+    /// Outward surface normal of each particle (zero deep inside), see [`pair::surface_gap`].
+    pub normal: &'a [Vector<D>],
 }

@@ -60,13 +60,16 @@ pub fn acceleration_of<K: Kernel, const D: usize>(
     let (x_i, v_i, b_i) = (f.position[i], f.velocity[i], f.body[i]);
     let rho_i = f.density[i];
     let s_i = (f.stress[i] / (rho_i * rho_i)) * inp.correction[i].transpose();
-    let w_dx = K::w::<D>(s.spacing, s.radii.h_body);
+    let w_dx = K::w::<D>(s.spacing, s.radii.h);
     let mut total = Vector::<D>::zeros();
     let mut contact = Vector::<D>::zeros();
     for &j in neighbours.of(i) {
         let j = j as usize;
         let same = f.body[j] == b_i;
-        let Some(p) = Pair::<D>::new::<K>(&x_i, &f.position[j], same, &s.radii) else { continue };
+        let Some(p) = Pair::<D>::new::<K>(&x_i, &f.position[j], same, &s.radii, |x| f.gap(i, j, x))
+        else {
+            continue;
+        };
         let rho_j = f.density[j];
         let s_j = (f.stress[j] / (rho_j * rho_j)) * inp.correction[j].transpose();
         let mut a = (s_i + s_j) * p.grad_w;
@@ -103,5 +106,7 @@ pub fn accelerations<K: Kernel, const D: usize>(
     s: &MomentumSettings,
     out: &mut [Acceleration<D>],
 ) {
-    out.par_iter_mut().enumerate().for_each(|(i, o)| *o = acceleration_of::<K, D>(i, f, inp, neighbours, s));
+    out.par_iter_mut()
+        .enumerate()
+        .for_each(|(i, o)| *o = acceleration_of::<K, D>(i, f, inp, neighbours, s));
 }

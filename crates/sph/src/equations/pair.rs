@@ -3,42 +3,39 @@
 use crate::kernel::Kernel;
 use crate::math::{Real, Vector};
 
-/// Smoothing lengths of eq. (13): `h_body` between particles of one body, `h_contact` between bodies.
+/// Kernel radii of eq. (13): the support of a pair is `2h` inside a body and `contact_cutoff` between bodies.
 ///
-/// Imin & Geni (2014) eq. (13): the kernel radius k h_ij is 2 x 1.2 dx inside a body and 1.0 dx between
-/// bodies, so two bodies interact only once their surfaces (dx/2 outside the outermost particle centres) touch.
+/// Imin & Geni (2014) eq. (13) give the kernel radius k h_ij as 2 x 1.2 dx inside a body and 1.0 dx between
+/// bodies, so that two bodies interact only once their surfaces (dx/2 outside the outermost particle centres)
+/// touch. A kernel whose own smoothing length is dx/2 vanishes (as (2 - q)^2 in its gradient) exactly at the
+/// touching distance, so at the sub-micrometre approach of an elastic impact it transmits almost nothing, and a
+/// surface particle meets only the one particle facing it, while in the bulk every pair straddling a plane
+/// carries force across it (docs/physics.md gives the measurements). gearsph therefore keeps the contact radius
+/// as the *touching criterion* and lets touching bodies interact as one continuum: a pair (i, j) of different
+/// bodies interacts, with the body's kernel W(r, h), when `r_ij < 2h` and its surface gap (see [`surface_gap`])
+/// is below the contact radius. Across a flat contact every pair that would straddle the plane inside one body
+/// then interacts, and the contact opens and closes where eq. (13) says: when the outermost particle layers
+/// are one contact radius apart.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct KernelRadii {
-    /// Smoothing length within one body, m.
-    pub h_body: Real,
-    /// Smoothing length between particles of different bodies, m.
-    pub h_contact: Real,
+    /// Smoothing length h, m (support 2h within one body).
+    pub h: Real,
+    /// Surface gap below which particles of different bodies interact, m.
+    pub contact_cutoff: Real,
 }
 
 impl KernelRadii {
-    /// From the particle spacing, h / dx, and the contact support in units of dx (the support is 2h).
-    pub fn from_spacing(spacing: Real, smoothing_ratio: Real, contact_support: Real) -> Self {
-        KernelRadii { h_body: smoothing_ratio * spacing, h_contact: 0.5 * contact_support * spacing }
-    }
-
-    /// Smoothing length of a pair.
-    #[inline]
-    pub fn h(&self, same_body: bool) -> Real {
-        if same_body {
-            self.h_body
-        } else {
-            self.h_contact
+    /// From the particle spacing dx, h / dx, and the contact cut-off in units of dx.
+    pub fn from_spacing(spacing: Real, smoothing_ratio: Real, contact_radius: Real) -> Self {
+        KernelRadii {
+            h: smoothing_ratio * spacing,
+            contact_cutoff: contact_radius * spacing,
         }
-    }
-
-    /// The smaller of the two smoothing lengths (it limits the time step).
-    pub fn h_min(&self) -> Real {
-        self.h_body.min(self.h_contact)
     }
 
     /// The largest support radius of any pair, m.
     pub fn max_support<K: Kernel>(&self) -> Real {
-        K::SUPPORT * self.h_body.max(self.h_contact)
+        K::SUPPORT * self.h
     }
 }
 
@@ -50,7 +47,7 @@ pub struct Pair<const D: usize> {
     pub x_ij: Vector<D>,
     /// |x_ij|.
     pub r: Real,
-    /// Smoothing length of the pair.
+    /// Smoothing length, m.
     pub h: Real,
     /// nabla_i W_ij.
     pub grad_w: Vector<D>,
@@ -59,10 +56,17 @@ pub struct Pair<const D: usize> {
 }
 
 impl<const D: usize> Pair<D> {
-    /// The pair if `j` lies inside `i`'s support for this pair kind, else `None`.
+    /// The pair if `j` lies inside `i`'s support and, for particles of different bodies, the surfaces touch
+    /// (`gap(x_ij)` below the contact cut-off, see [`KernelRadii`]); else `None`.
     #[inline]
-    pub fn new<K: Kernel>(x_i: &Vector<D>, x_j: &Vector<D>, same_body: bool, radii: &KernelRadii) -> Option<Self> {
-        let h = radii.h(same_body);
+    pub fn new<K: Kernel>(
+        x_i: &Vector<D>,
+        x_j: &Vector<D>,
+        same_body: bool,
+        radii: &KernelRadii,
+        gap: impl FnOnce(&Vector<D>) -> Real,
+    ) -> Option<Self> {
+        let h = radii.h;
         let x_ij = x_i - x_j;
         let r2 = x_ij.norm_squared();
         let support = K::SUPPORT * h;
@@ -70,8 +74,17 @@ impl<const D: usize> Pair<D> {
             return None;
         }
         let r = r2.sqrt();
+        if !same_body && gap(&x_ij) >= radii.contact_cutoff {
+            return None;
+        }
         let grad_w = x_ij * (K::dw_dr::<D>(r, h) / r);
-        Some(Pair { x_ij, r, h, grad_w, same_body })
+        Some(Pair {
+            x_ij,
+            r,
+            h,
+            grad_w,
+            same_body,
+        })
     }
 
     /// Unit vector from j to i.
@@ -79,6 +92,28 @@ impl<const D: usize> Pair<D> {
     pub fn e_ij(&self) -> Vector<D> {
         self.x_ij / self.r
     }
+}
+
+/// Surface gap of a pair of particles of different bodies: `|x_ij . n_ij| - d_i - d_j`, the distance of the two
+/// bodies' outermost particle layers measured along the contact normal `n_ij = (n_i - n_j)/|n_i - n_j|`, from
+/// the particles' outward surface normals `n` and depths below the surface `d`. Where neither particle has a
+/// normal (deep inside), the distance `r_ij - d_i - d_j` is used.
+#[inline]
+pub fn surface_gap<const D: usize>(
+    x_ij: &Vector<D>,
+    normal_i: &Vector<D>,
+    normal_j: &Vector<D>,
+    depth_i: Real,
+    depth_j: Real,
+) -> Real {
+    let n = normal_i - normal_j;
+    let len = n.norm();
+    let along = if len > 1e-6 {
+        x_ij.dot(&n).abs() / len
+    } else {
+        x_ij.norm()
+    };
+    along - depth_i - depth_j
 }
 
 #[cfg(test)]
@@ -91,21 +126,42 @@ mod tests {
         let radii = KernelRadii::from_spacing(1e-3, 1.2, 1.0);
         let a = Vector::<2>::new(0.1e-3, 0.2e-3);
         let b = Vector::<2>::new(1.0e-3, -0.3e-3);
-        let p = Pair::new::<CubicSpline>(&a, &b, true, &radii).unwrap();
-        let q = Pair::new::<CubicSpline>(&b, &a, true, &radii).unwrap();
+        let p = Pair::new::<CubicSpline>(&a, &b, true, &radii, |_| 0.0).unwrap();
+        let q = Pair::new::<CubicSpline>(&b, &a, true, &radii, |_| 0.0).unwrap();
         assert!((p.grad_w + q.grad_w).norm() < 1e-12 * p.grad_w.norm());
         // W decreases with r, so nabla_i W points from i towards j.
         assert!(p.grad_w.dot(&(b - a)) > 0.0);
     }
 
     #[test]
-    fn contact_support_is_one_spacing() {
+    fn contact_opens_at_one_spacing_of_surface_gap() {
         let dx = 1e-3;
         let radii = KernelRadii::from_spacing(dx, 1.2, 1.0);
         let a = Vector::<2>::zeros();
-        assert!(Pair::new::<CubicSpline>(&a, &Vector::<2>::new(dx, 0.0), false, &radii).is_none());
-        assert!(Pair::new::<CubicSpline>(&a, &Vector::<2>::new(0.999 * dx, 0.0), false, &radii).is_some());
-        assert!(Pair::new::<CubicSpline>(&a, &Vector::<2>::new(2.3 * dx, 0.0), true, &radii).is_some());
-        assert!(Pair::new::<CubicSpline>(&a, &Vector::<2>::new(2.4 * dx, 0.0), true, &radii).is_none());
+        let at = |x: f64, y: f64| Vector::<2>::new(x, y);
+        // Body i below (outward normal +y), body j above (outward normal -y), both particles on the surface.
+        let (ni, nj) = (at(0.0, 1.0), at(0.0, -1.0));
+        let gap = |d_i: f64, d_j: f64| move |x: &Vector<2>| surface_gap(x, &ni, &nj, d_i, d_j);
+        assert!(Pair::new::<CubicSpline>(&a, &at(0.0, dx), false, &radii, gap(0.0, 0.0)).is_none());
+        assert!(
+            Pair::new::<CubicSpline>(&a, &at(0.0, 0.999 * dx), false, &radii, gap(0.0, 0.0))
+                .is_some()
+        );
+        // The diagonal neighbour across a closed contact interacts as it would inside one body.
+        assert!(
+            Pair::new::<CubicSpline>(&a, &at(dx, 0.999 * dx), false, &radii, gap(0.0, 0.0))
+                .is_some()
+        );
+        // A particle one layer deep facing a surface particle.
+        assert!(
+            Pair::new::<CubicSpline>(&a, &at(0.0, 1.999 * dx), false, &radii, gap(0.0, dx))
+                .is_some()
+        );
+        assert!(
+            Pair::new::<CubicSpline>(&a, &at(0.0, 2.0 * dx), false, &radii, gap(0.0, dx)).is_none()
+        );
+        // Within a body the support is 2h = 2.4 dx.
+        assert!(Pair::new::<CubicSpline>(&a, &at(2.3 * dx, 0.0), true, &radii, |_| 0.0).is_some());
+        assert!(Pair::new::<CubicSpline>(&a, &at(2.4 * dx, 0.0), true, &radii, |_| 0.0).is_none());
     }
 }

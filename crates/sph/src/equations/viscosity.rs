@@ -38,12 +38,19 @@ pub fn monaghan_pi<const D: usize>(
 mod tests {
     use super::*;
 
-    const AV: ArtificialViscosity = ArtificialViscosity { alpha: 1.0, beta: 1.0, epsilon: 0.01 };
+    const AV: ArtificialViscosity = ArtificialViscosity {
+        alpha: 1.0,
+        beta: 1.0,
+        epsilon: 0.01,
+    };
 
     #[test]
     fn zero_for_separating_pairs_positive_for_approaching() {
         let x = Vector::<2>::new(1e-3, 0.0);
-        assert_eq!(monaghan_pi(&x, &Vector::<2>::new(1.0, 0.0), 1e-3, 5000.0, 7870.0, &AV), 0.0);
+        assert_eq!(
+            monaghan_pi(&x, &Vector::<2>::new(1.0, 0.0), 1e-3, 5000.0, 7870.0, &AV),
+            0.0
+        );
         let pi = monaghan_pi(&x, &Vector::<2>::new(-1.0, 0.0), 1e-3, 5000.0, 7870.0, &AV);
         // mu = h v.x / (r^2 + 0.01 h^2) = -1e-6 / 1.01e-6
         let mu: f64 = -1.0 / 1.01;
