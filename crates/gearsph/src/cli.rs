@@ -14,6 +14,16 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Run a case (default: the paper at 60 rpm) and write its outputs.
+    Run(crate::commands::run_cmd::RunArgs),
+    /// Run the paper's study (60, 120, 240 rpm) and write the paper's figures and a report.
+    Reproduce(crate::commands::reproduce::ReproduceArgs),
+    /// Validate a case and print the model and the run's cost without running it.
+    Check(crate::commands::run_cmd::CheckArgs),
+    /// List the embedded cases.
+    Cases,
+    /// Write an embedded case to a file for editing.
+    Init(crate::commands::run_cmd::InitArgs),
     /// Print a gear's ISO 21771 data, or export its outline or particles.
     Gear(crate::commands::gear_cmd::GearArgs),
     /// Print the data of a gear pair in mesh.
@@ -51,7 +61,13 @@ pub fn run_args(args: &[String]) -> i32 {
 }
 
 fn dispatch(cli: Cli) -> crate::AppResult<()> {
+    use crate::commands::{reproduce, run_cmd};
     match cli.command {
+        Command::Run(a) => run_cmd::run_command(&a),
+        Command::Reproduce(a) => reproduce::reproduce_command(&a),
+        Command::Check(a) => run_cmd::check_command(&a),
+        Command::Cases => run_cmd::cases_command(),
+        Command::Init(a) => run_cmd::init_command(&a),
         Command::Gear(a) => crate::commands::gear_cmd::gear_command(&a),
         Command::Pair(a) => crate::commands::gear_cmd::pair_command(&a),
     }

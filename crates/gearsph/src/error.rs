@@ -17,7 +17,12 @@ pub enum AppError {
     /// The simulation failed while running; the message says what, where and when.
     SimulationFailed(String),
     /// Reading or writing a file failed.
-    Io { path: std::path::PathBuf, source: std::io::Error },
+    Io {
+        /// The file or directory.
+        path: std::path::PathBuf,
+        /// What went wrong.
+        source: std::io::Error,
+    },
     /// The user interrupted the run.
     Interrupted,
 }

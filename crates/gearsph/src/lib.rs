@@ -8,6 +8,10 @@ pub mod cli;
 pub mod commands;
 pub mod error;
 pub mod figures;
+pub mod model;
+pub mod output;
+pub mod report;
+pub mod run;
 pub mod vtk;
 
 pub use error::{AppError, AppResult};

@@ -1,3 +1,5 @@
-//! One module per subcommand that is not a simulation run.
+//! One module per subcommand.
 
 pub mod gear_cmd;
+pub mod reproduce;
+pub mod run_cmd;

@@ -1,0 +1,779 @@
+//! Case files: the one place where TOML becomes simulation parameters (DESIGN.md, "Case files").
+//!
+//! A case file is read in four stages, and every problem of every stage is reported at once:
+//! 1. TOML syntax ([`toml`]; errors carry `line:column`);
+//! 2. `--set` overrides, applied to the parsed document ([`overrides`]), so they are checked like the file;
+//! 3. typing against the schema: unknown keys (with a "did you mean" suggestion), wrong types, vector lengths,
+//!    shape names for the dimension;
+//! 4. validation of the typed [`Case`]: ranges, references between sections, unique names, overlapping bodies,
+//!    spacing fine enough for every body ([`Case::validate`]).
+//!
+//! Every key has a default that reproduces Imin & Geni (2014); an empty case is [`Case::paper`]. Keys, units and
+//! defaults are listed in `docs/case-files.md`.
+//!
+//! Coordinates are [`Point`]s, `[f64; 3]` in metres; in 2D the third component is zero. Angular velocities are
+//! [`Point`]s too (rad/s); in 2D only the z component is used.
+
+pub mod embedded;
+mod geometry;
+pub mod overrides;
+mod parse;
+mod reader;
+mod resolved;
+mod validate;
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A point or vector in metres (or rad/s for angular velocities), padded with zeros beyond the case's dimension.
+pub type Point = [f64; 3];
+
+/// Name of the material that is always defined: the paper's steel.
+pub const STEEL: &str = "steel";
+
+/// Names that bodies may not take when the case has a gear pair: the gears' own body names.
+pub const GEAR_BODY_NAMES: [&str; 2] = ["driver", "driven"];
+
+/// The name of the embedded case used when a command is given no case.
+pub const DEFAULT_CASE: &str = "paper-60rpm";
+
+/// A complete, validated simulation case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// Free text shown in outputs. Default: empty.
+    pub title: String,
+    /// Dimension and 2D idealisation (`[domain]`).
+    pub domain: Domain,
+    /// Particle spacing and kernel (`[discretization]`).
+    pub discretization: Discretization,
+    /// Time span and the numerical scheme (`[solver]`).
+    pub solver: SolverSettings,
+    /// Output directory and intervals (`[output]`).
+    pub output: OutputSettings,
+    /// Materials (`[[material]]`); [`STEEL`] is always the first, redefined if the case defines it.
+    pub materials: Vec<Material>,
+    /// The gear pair in mesh (`[gear_pair]`); present when the case has that table or no `[[body]]`.
+    pub gear_pair: Option<GearPairSpec>,
+    /// Simple bodies (`[[body]]`), in file order.
+    pub bodies: Vec<BodySpec>,
+    /// Points where fields are interpolated every `output.history_interval` (`[[probe]]`).
+    pub probes: Vec<ProbeSpec>,
+}
+
+/// Number of space dimensions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dimension {
+    /// Plane problem in x, y (`dimension = 2`, the paper's).
+    Two,
+    /// Solid problem in x, y, z (`dimension = 3`).
+    Three,
+}
+
+impl Dimension {
+    /// The number of dimensions, 2 or 3.
+    pub fn count(self) -> usize {
+        match self {
+            Dimension::Two => 2,
+            Dimension::Three => 3,
+        }
+    }
+}
+
+/// The 2D idealisation of the out-of-plane direction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Plane {
+    /// eps_zz = 0, sigma_zz = nu (sigma_xx + sigma_yy) (`"strain"`, default).
+    Strain,
+    /// sigma_zz = 0 (`"stress"`).
+    Stress,
+}
+
+/// `[domain]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Domain {
+    /// `dimension`: 2 or 3. Default 2.
+    pub dimension: Dimension,
+    /// `plane`: 2D only, `"strain"` | `"stress"`. Default `"strain"`; unused (and kept at the default) in 3D.
+    pub plane: Plane,
+}
+
+/// The SPH kernel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KernelChoice {
+    /// Cubic B-spline, Imin & Geni (2014) eq. (2), support 2h (`"cubic_spline"`, default).
+    CubicSpline,
+    /// Wendland C2, support 2h (`"wendland_c2"`).
+    WendlandC2,
+}
+
+/// `[discretization]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Discretization {
+    /// `spacing`: particle spacing dx, m. Default 0.2e-3.
+    pub spacing: f64,
+    /// `smoothing_ratio`: h / dx, in [1, 3]. Default 1.2.
+    pub smoothing_ratio: f64,
+    /// `kernel`. Default `"cubic_spline"`.
+    pub kernel: KernelChoice,
+    /// `contact_radius`: kernel support between particles of different bodies, in dx, in (0, 2 smoothing_ratio]
+    /// (Imin & Geni (2014) eq. (13)). Default 1.0.
+    pub contact_radius: f64,
+}
+
+impl Discretization {
+    /// The smoothing length h = smoothing_ratio * dx, m.
+    pub fn smoothing_length(&self) -> f64 {
+        self.smoothing_ratio * self.spacing
+    }
+
+    /// The support radius between particles of different bodies, contact_radius * dx, m.
+    pub fn contact_support(&self) -> f64 {
+        self.contact_radius * self.spacing
+    }
+}
+
+/// The form of the governing equations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Formulation {
+    /// Updated-Lagrangian SPH, Imin & Geni (2014) eq. (9) (`"updated_lagrangian"`, default).
+    UpdatedLagrangian,
+    /// Total-Lagrangian SPH on the reference configuration (`"total_lagrangian"`).
+    TotalLagrangian,
+}
+
+/// How bodies interact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ContactModel {
+    /// Per-body-pair kernel radius, Imin & Geni (2014) eq. (13) (`"kernel_radius"`, default).
+    KernelRadius,
+    /// Penalty forces between particles of different bodies (`"penalty"`).
+    Penalty,
+}
+
+/// Kernel correction at truncated supports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Correction {
+    /// Corrective SPH, Chen et al. (1999) (`"cspm"`, default).
+    Cspm,
+    /// No correction (`"none"`).
+    None,
+}
+
+/// The stress rate integrated in time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StressRate {
+    /// Objective Jaumann rate: rigid rotation creates no stress (`"jaumann"`, default).
+    Jaumann,
+    /// The material time derivative as printed in the paper (`"none"`).
+    None,
+}
+
+/// Monaghan artificial viscosity, Imin & Geni (2014) eq. (10) with the quadratic term beta mu^2.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArtificialViscosity {
+    /// `alpha`: linear coefficient, >= 0. Default 1.0.
+    pub alpha: f64,
+    /// `beta`: quadratic coefficient, >= 0. Default 1.0.
+    pub beta: f64,
+    /// `epsilon`: keeps mu_ij finite at r -> 0, denominator r^2 + epsilon h^2, > 0. Default 0.01.
+    pub epsilon: f64,
+}
+
+/// Monaghan (2000) artificial stress against the tensile instability.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArtificialStress {
+    /// `epsilon`: strength, > 0. Default 0.3.
+    pub epsilon: f64,
+    /// `exponent`: n in f_ij^n, > 0. Default 4.
+    pub exponent: f64,
+}
+
+/// `[solver]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverSettings {
+    /// `end_time`: simulated time, s, > 0. Default 20e-6.
+    pub end_time: f64,
+    /// `cfl`: Courant number of the time step, in (0, 1]. Default 0.3.
+    pub cfl: f64,
+    /// `formulation`. Default `"updated_lagrangian"`.
+    pub formulation: Formulation,
+    /// `contact`. Default `"kernel_radius"`.
+    pub contact: ContactModel,
+    /// `correction`. Default `"cspm"`.
+    pub correction: Correction,
+    /// `stress_rate`. Default `"jaumann"`.
+    pub stress_rate: StressRate,
+    /// `artificial_viscosity`: an inline table, keys default individually. Default {1.0, 1.0, 0.01}.
+    pub artificial_viscosity: ArtificialViscosity,
+    /// `artificial_stress`: an inline table, `true` for the defaults, or `false` to disable (`None`).
+    /// Default {epsilon 0.3, exponent 4}.
+    pub artificial_stress: Option<ArtificialStress>,
+}
+
+/// `[output]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputSettings {
+    /// `dir`: output directory. Default (`None`): `out/<case file stem>`, see [`Case::output_dir`].
+    pub dir: Option<PathBuf>,
+    /// `snapshot_interval`: time between VTK snapshots, s, > 0. Default 1e-6.
+    pub snapshot_interval: f64,
+    /// `history_interval`: time between rows of history.csv and probes.csv, s, > 0. Default 5e-8.
+    pub history_interval: f64,
+    /// `profile_times`: times of the tooth-profile stress extraction, s, each in [0, end_time].
+    /// Default: [min(10e-6, end_time)] with a gear pair (paper Fig. 10), [] without.
+    pub profile_times: Vec<f64>,
+}
+
+/// `[[material]]`: a linear elastic material. For "steel" every key defaults to the paper's value; for other
+/// materials every key is required.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Material {
+    /// `name`: how bodies and the gear pair refer to it; unique.
+    pub name: String,
+    /// `density`: kg/m^3, > 0. Steel: 7870.
+    pub density: f64,
+    /// `youngs_modulus`: Pa, > 0. Steel: 206e9.
+    pub youngs_modulus: f64,
+    /// `poisson_ratio`: in (0, 0.5). Steel: 0.3.
+    pub poisson_ratio: f64,
+}
+
+impl Material {
+    /// The paper's steel: rho = 7870 kg/m^3, E = 206 GPa, nu = 0.3 (Imin & Geni 2014, section 4).
+    pub fn steel() -> Material {
+        Material {
+            name: STEEL.to_string(),
+            density: 7870.0,
+            youngs_modulus: 206e9,
+            poisson_ratio: 0.3,
+        }
+    }
+
+    /// Shear modulus mu = E / (2 (1 + nu)), Pa.
+    pub fn shear_modulus(&self) -> f64 {
+        self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
+    }
+
+    /// Lame's first parameter lambda = E nu / ((1 + nu)(1 - 2 nu)), Pa.
+    pub fn lame_lambda(&self) -> f64 {
+        let nu = self.poisson_ratio;
+        self.youngs_modulus * nu / ((1.0 + nu) * (1.0 - 2.0 * nu))
+    }
+
+    /// P-wave speed c = sqrt((lambda + 2 mu) / rho) in plane strain and 3D, m/s (5936 m/s for steel).
+    pub fn p_wave_speed(&self) -> f64 {
+        ((self.lame_lambda() + 2.0 * self.shear_modulus()) / self.density).sqrt()
+    }
+
+    /// P-wave speed in plane stress, c = sqrt(E / (rho (1 - nu^2))), m/s.
+    pub fn p_wave_speed_plane_stress(&self) -> f64 {
+        (self.youngs_modulus / (self.density * (1.0 - self.poisson_ratio * self.poisson_ratio)))
+            .sqrt()
+    }
+}
+
+/// Where the flanks first touch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ContactPoint {
+    /// At the pitch point (`"pitch"`, default).
+    Pitch,
+    /// At this roll angle of the pinion (driver), degrees (a number).
+    RollAngleDeg(f64),
+}
+
+/// How many teeth of each gear are modelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TeethModelled {
+    /// This many teeth per gear around the mesh, >= 1 and at most the smaller tooth count (default 1, the paper's).
+    Count(u32),
+    /// Whole gears (`"all"`).
+    All,
+}
+
+/// The driven gear's boundary condition.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DrivenFixed {
+    /// Particles within `hold_depth` dx of the rim's inner boundary are held, Imin & Geni (2014) eq. (12)
+    /// (`"rim"`, default).
+    Rim,
+    /// Nothing held: the driven gear is free (`"none"`).
+    None,
+}
+
+/// `[gear_pair] driver`: the pinion, which turns at the start (Imin & Geni (2014) eq. (11)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriverSpec {
+    /// `teeth`: z1, >= 5. Default 21.
+    pub teeth: u32,
+    /// `profile_shift`: x1, in modules. Default 0.
+    pub profile_shift: f64,
+    /// `speed_rpm`: initial speed, rev/min, any finite value (positive turns the driver counter-clockwise).
+    /// Default 60.
+    pub speed_rpm: f64,
+}
+
+/// `[gear_pair] driven`: the wheel, at rest at the start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DrivenSpec {
+    /// `teeth`: z2, >= 5. Default 42.
+    pub teeth: u32,
+    /// `profile_shift`: x2, in modules. Default 0.
+    pub profile_shift: f64,
+    /// `fixed`: `"rim"` | `"none"`. Default `"rim"`.
+    pub fixed: DrivenFixed,
+}
+
+/// `[gear_pair]`: two involute spur gears placed in mesh (ISO 21771 quantities, ISO 53 basic rack).
+/// Feasibility (pointed tips, undercut, interference) is checked when the model is built, not here.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GearPairSpec {
+    /// `module`: m, metres, > 0. Default 4e-3 (DESIGN.md: the printed 0.04 mm cannot be the paper's).
+    pub module: f64,
+    /// `pressure_angle_deg`: alpha, degrees, in [10, 35]. Default 20.
+    pub pressure_angle_deg: f64,
+    /// `face_width`: b, m, > 0; the 3D extrusion (2D reports per unit face width). Default 10e-3.
+    pub face_width: f64,
+    /// `addendum`: h_aP*, in modules, > 0. Default 1.0.
+    pub addendum: f64,
+    /// `dedendum`: h_fP*, in modules, > 0. Default 1.25.
+    pub dedendum: f64,
+    /// `root_radius`: rho_fP*, in modules, >= 0. Default 0.38.
+    pub root_radius: f64,
+    /// `backlash`: circumferential backlash at the working pitch circle, m, >= 0. Default 0.
+    pub backlash: f64,
+    /// `contact`: `"pitch"` or the pinion's roll angle in degrees. Default `"pitch"`.
+    pub contact: ContactPoint,
+    /// `initial_gap`: gap along the line of action before first contact, m, >= 0. Default 0.
+    pub initial_gap: f64,
+    /// `teeth`: teeth modelled per gear, a count or `"all"`. Default 1.
+    pub teeth: TeethModelled,
+    /// `rim`: rim depth below the root circle, in modules, > 0. Default 1.0.
+    pub rim: f64,
+    /// `hold_depth`: depth of the held layer at the driven rim's inner boundary, in dx, > 0. Default 3.0.
+    pub hold_depth: f64,
+    /// `material`: name of a material. Default "steel".
+    pub material: String,
+    /// `driver`: the pinion. Default {teeth 21, profile_shift 0, speed_rpm 60}.
+    pub driver: DriverSpec,
+    /// `driven`: the wheel. Default {teeth 42, profile_shift 0, fixed "rim"}.
+    pub driven: DrivenSpec,
+}
+
+impl GearPairSpec {
+    /// The paper's gear pair at 60 rpm.
+    pub fn paper() -> GearPairSpec {
+        GearPairSpec {
+            module: 4e-3,
+            pressure_angle_deg: 20.0,
+            face_width: 10e-3,
+            addendum: 1.0,
+            dedendum: 1.25,
+            root_radius: 0.38,
+            backlash: 0.0,
+            contact: ContactPoint::Pitch,
+            initial_gap: 0.0,
+            teeth: TeethModelled::Count(1),
+            rim: 1.0,
+            hold_depth: 3.0,
+            material: STEEL.to_string(),
+            driver: DriverSpec {
+                teeth: 21,
+                profile_shift: 0.0,
+                speed_rpm: 60.0,
+            },
+            driven: DrivenSpec {
+                teeth: 42,
+                profile_shift: 0.0,
+                fixed: DrivenFixed::Rim,
+            },
+        }
+    }
+
+    /// The driver's initial angular velocity, omega = 2 pi n / 60, rad/s.
+    pub fn driver_angular_velocity(&self) -> f64 {
+        self.driver.speed_rpm * std::f64::consts::TAU / 60.0
+    }
+}
+
+/// The region of a simple body. Coordinates are [`Point`]s; 2D shapes use only x and y.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shape {
+    /// 2D `"rectangle"`: corners `min`, `max`.
+    Rectangle {
+        /// Lower corner, m.
+        min: Point,
+        /// Upper corner, m; greater than `min` in every component.
+        max: Point,
+    },
+    /// 2D `"disc"`.
+    Disc {
+        /// Centre, m.
+        center: Point,
+        /// Radius, m, > 0.
+        radius: f64,
+    },
+    /// 2D `"annulus"`: the ring inner_radius <= |x - center| <= radius.
+    Annulus {
+        /// Centre, m.
+        center: Point,
+        /// Outer radius, m, > 0.
+        radius: f64,
+        /// Inner radius, m, in (0, radius).
+        inner_radius: f64,
+    },
+    /// 3D `"box"`: corners `min`, `max`.
+    Box {
+        /// Lower corner, m.
+        min: Point,
+        /// Upper corner, m; greater than `min` in every component.
+        max: Point,
+    },
+    /// 3D `"sphere"`.
+    Sphere {
+        /// Centre, m.
+        center: Point,
+        /// Radius, m, > 0.
+        radius: f64,
+    },
+    /// 3D `"cylinder"`, hollow when `inner_radius` is given.
+    Cylinder {
+        /// Centre of the axis segment, m.
+        center: Point,
+        /// Outer radius, m, > 0.
+        radius: f64,
+        /// Inner radius, m, in (0, radius); `None` for a solid cylinder (default).
+        inner_radius: Option<f64>,
+        /// Direction of the axis, any non-zero length (see [`Shape::unit_axis`]). Default [0, 0, 1].
+        axis: Point,
+        /// Length along the axis, m, > 0.
+        length: f64,
+    },
+}
+
+/// `fixed = { min, max }`: particles of the body inside this box are held fixed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixedBox {
+    /// Lower corner, m.
+    pub min: Point,
+    /// Upper corner, m; greater than `min` in every component of the dimension.
+    pub max: Point,
+}
+
+/// `[[body]]`: a simple body (benchmarks, test pieces).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodySpec {
+    /// `name`: unique among bodies; "driver" and "driven" are reserved when the case has a gear pair.
+    pub name: String,
+    /// `shape` and its keys.
+    pub shape: Shape,
+    /// `material`: name of a material. Default "steel".
+    pub material: String,
+    /// `velocity`: initial translational velocity, m/s, one number per dimension. Default zeros.
+    pub velocity: Point,
+    /// `angular_velocity`: initial angular velocity about `rotation_center`, rad/s; 2D: a number (about z, stored
+    /// in the z component); 3D: a 3-vector. Default 0.
+    pub angular_velocity: Point,
+    /// The centre of the initial rotation, m. Rectangle and box: key `center`, default the centroid; disc,
+    /// annulus, sphere and cylinder: their `center`.
+    pub rotation_center: Point,
+    /// `fixed`: optional box of held particles. Default none.
+    pub fixed: Option<FixedBox>,
+}
+
+/// `[[probe]]`: a point where fields are interpolated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProbeSpec {
+    /// `name`: unique among probes; the `probe` column of probes.csv.
+    pub name: String,
+    /// `position`: m, one number per dimension.
+    pub position: Point,
+}
+
+impl Default for Case {
+    fn default() -> Self {
+        Case::paper()
+    }
+}
+
+impl Case {
+    /// The paper's case (Imin & Geni 2014 at 60 rpm), which is also what an empty case file gives.
+    pub fn paper() -> Case {
+        Case {
+            title: String::new(),
+            domain: Domain {
+                dimension: Dimension::Two,
+                plane: Plane::Strain,
+            },
+            discretization: Discretization {
+                spacing: 0.2e-3,
+                smoothing_ratio: 1.2,
+                kernel: KernelChoice::CubicSpline,
+                contact_radius: 1.0,
+            },
+            solver: SolverSettings {
+                end_time: 20e-6,
+                cfl: 0.3,
+                formulation: Formulation::UpdatedLagrangian,
+                contact: ContactModel::KernelRadius,
+                correction: Correction::Cspm,
+                stress_rate: StressRate::Jaumann,
+                artificial_viscosity: ArtificialViscosity {
+                    alpha: 1.0,
+                    beta: 1.0,
+                    epsilon: 0.01,
+                },
+                artificial_stress: Some(ArtificialStress {
+                    epsilon: 0.3,
+                    exponent: 4.0,
+                }),
+            },
+            output: OutputSettings {
+                dir: None,
+                snapshot_interval: 1e-6,
+                history_interval: 5e-8,
+                profile_times: vec![10e-6],
+            },
+            materials: vec![Material::steel()],
+            gear_pair: Some(GearPairSpec::paper()),
+            bodies: Vec::new(),
+            probes: Vec::new(),
+        }
+    }
+
+    /// Parses, overrides, types and validates a case. `origin` names the text in messages (a path, or
+    /// "embedded case NAME"); `overrides` are `--set` strings `dotted.key=TOML value` (see [`overrides`]).
+    pub fn from_toml(text: &str, origin: &str, overrides: &[String]) -> Result<Case, CaseError> {
+        let fail = |problems: Vec<Problem>| CaseError {
+            origin: origin.to_string(),
+            problems,
+        };
+        let mut doc: toml::Table = match text.parse() {
+            Ok(t) => t,
+            Err(e) => return Err(fail(vec![syntax_problem(text, &e)])),
+        };
+        let mut problems = Vec::new();
+        for spec in overrides {
+            if let Err(p) = overrides::apply(&mut doc, spec) {
+                problems.push(p);
+            }
+        }
+        let parsed = parse::parse(&doc);
+        problems.extend(parsed.problems);
+        problems.extend(validate::validate(&parsed.case, &parsed.tainted_bodies));
+        if problems.is_empty() {
+            Ok(parsed.case)
+        } else {
+            Err(fail(problems))
+        }
+    }
+
+    /// Checks ranges, references, names, overlaps and resolution of a case built in code; an empty list means
+    /// valid. [`Case::from_toml`] runs the same checks.
+    pub fn validate(&self) -> Vec<Problem> {
+        validate::validate(self, &vec![false; self.bodies.len()])
+    }
+
+    /// Legal but suspicious settings, one sentence each (e.g. no objective stress rate with rotating bodies).
+    pub fn warnings(&self) -> Vec<String> {
+        validate::warnings(self)
+    }
+
+    /// The case as TOML with every default filled in, each key commented with its unit; `header_comment` (any
+    /// number of lines) is written first as `#` comments. Parsing it back gives an equal case.
+    pub fn to_resolved_toml(&self, header_comment: &str) -> String {
+        resolved::write(self, header_comment)
+    }
+
+    /// The material of this name, if defined.
+    pub fn material(&self, name: &str) -> Option<&Material> {
+        self.materials.iter().find(|m| m.name == name)
+    }
+
+    /// The number of space dimensions, 2 or 3.
+    pub fn dimension(&self) -> usize {
+        self.domain.dimension.count()
+    }
+
+    /// The output directory: `output.dir`, or `out/<stem>` when the case does not set one.
+    pub fn output_dir(&self, stem: &str) -> PathBuf {
+        match &self.output.dir {
+            Some(d) => d.clone(),
+            None => Path::new("out").join(stem),
+        }
+    }
+
+    /// Sets `output.dir` to [`Case::output_dir`], so that the resolved case names the directory it was run in.
+    pub fn resolve_output_dir(&mut self, stem: &str) {
+        self.output.dir = Some(self.output_dir(stem));
+    }
+}
+
+/// One thing wrong with a case.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Problem {
+    /// Dotted path of the offending key, e.g. `body[1].material` (bodies and probes by index in file order,
+    /// materials by name: `material[steel].density`); empty for a syntax error, which has no key.
+    pub key: String,
+    /// The offending value as TOML, when there is one.
+    pub value: Option<String>,
+    /// What is wrong and what is allowed.
+    pub message: String,
+}
+
+impl Problem {
+    /// A problem with `key` and no value.
+    pub fn new(key: impl Into<String>, message: impl Into<String>) -> Problem {
+        Problem {
+            key: key.into(),
+            value: None,
+            message: message.into(),
+        }
+    }
+
+    /// A problem with `key` = `value`.
+    pub fn with_value(
+        key: impl Into<String>,
+        value: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Problem {
+        Problem {
+            key: key.into(),
+            value: Some(value.into()),
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (&self.key.is_empty(), &self.value) {
+            (true, _) => write!(f, "{}", self.message),
+            (false, Some(v)) => write!(f, "{} = {}: {}", self.key, v, self.message),
+            (false, None) => write!(f, "{}: {}", self.key, self.message),
+        }
+    }
+}
+
+/// A case that cannot be used, with every problem found.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CaseError {
+    /// Where the case came from: a path or "embedded case NAME".
+    pub origin: String,
+    /// Every problem, in the order found; never empty.
+    pub problems: Vec<Problem>,
+}
+
+impl fmt::Display for CaseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let n = self.problems.len();
+        write!(
+            f,
+            "invalid case {}: {} problem{}",
+            self.origin,
+            n,
+            if n == 1 { "" } else { "s" }
+        )?;
+        for p in &self.problems {
+            write!(f, "\n  {p}")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for CaseError {}
+
+impl From<CaseError> for crate::AppError {
+    fn from(e: CaseError) -> Self {
+        crate::AppError::bad_input(e.to_string())
+    }
+}
+
+/// A TOML syntax error as a problem `line:column: message` (1-based, columns in characters).
+fn syntax_problem(text: &str, e: &toml::de::Error) -> Problem {
+    let message = e.message().trim().replace('\n', "; ");
+    match e.span() {
+        Some(span) => {
+            let (line, col) = line_col(text, span.start);
+            Problem::new(
+                "",
+                format!("{line}:{col}: TOML syntax error (line {line}, column {col}): {message}"),
+            )
+        }
+        None => Problem::new("", format!("TOML syntax error: {message}")),
+    }
+}
+
+/// 1-based line and column (in characters) of a byte offset.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let mut end = offset.min(text.len());
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    let before = &text[..end];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    (line, before[line_start..].chars().count() + 1)
+}
+
+/// Loads a case: the file at `path`; if no such file exists, the embedded case of that name; without a path, the
+/// embedded [`DEFAULT_CASE`]. Returns the case and its stem (the file stem or the embedded name), which names the
+/// default output directory.
+pub fn load_case(path: Option<&Path>, overrides: &[String]) -> crate::AppResult<(Case, String)> {
+    let Some(path) = path else {
+        return load_embedded(DEFAULT_CASE, overrides);
+    };
+    if path.is_file() {
+        let text = std::fs::read_to_string(path).map_err(|e| crate::AppError::io(path, e))?;
+        let stem = path.file_stem().map_or_else(
+            || DEFAULT_CASE.to_string(),
+            |s| s.to_string_lossy().into_owned(),
+        );
+        let case = Case::from_toml(&text, &path.display().to_string(), overrides)?;
+        return Ok((case, stem));
+    }
+    if path.exists() {
+        return Err(crate::AppError::bad_input(format!(
+            "case `{}` is not a file",
+            path.display()
+        )));
+    }
+    let name = path.to_string_lossy();
+    let name = name.strip_suffix(".toml").unwrap_or(&name);
+    if embedded::get(name).is_some() {
+        return load_embedded(name, overrides);
+    }
+    Err(crate::AppError::bad_input(format!(
+        "case file `{}` not found, and it is not the name of an embedded case ({})",
+        path.display(),
+        embedded::names().join(", ")
+    )))
+}
+
+fn load_embedded(name: &str, overrides: &[String]) -> crate::AppResult<(Case, String)> {
+    let e = embedded::get(name)
+        .ok_or_else(|| crate::AppError::bad_input(format!("no embedded case `{name}`")))?;
+    let case = Case::from_toml(e.text, &format!("embedded case {}", e.name), overrides)?;
+    Ok((case, e.name.to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_col_counts_from_one() {
+        assert_eq!(line_col("a\nbc", 3), (2, 2));
+        assert_eq!(line_col("abc", 0), (1, 1));
+        assert_eq!(line_col("é=x", 2), (1, 2));
+    }
+
+    #[test]
+    fn steel_p_wave_speed_is_5936() {
+        assert!((Material::steel().p_wave_speed() - 5936.0).abs() < 1.0);
+    }
+
+    #[test]
+    fn empty_case_is_the_paper() {
+        assert_eq!(Case::from_toml("", "t", &[]).unwrap(), Case::paper());
+    }
+}

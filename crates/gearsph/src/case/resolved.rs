@@ -1,0 +1,367 @@
+//! The resolved case: every key written out, with its unit as a comment, so that a run can be repeated.
+
+use super::*;
+use std::fmt::Write;
+
+/// Numbers in [1e-3, 1e6) are written in positional notation, others in scientific notation.
+const POSITIONAL_MIN: f64 = 1e-3;
+const POSITIONAL_MAX: f64 = 1e6;
+
+/// A float as a TOML float that parses back to the same value (Rust's shortest round-trip digits), readable:
+/// `7870.0`, `0.3`, `2e-4`, `2.06e11`.
+pub(super) fn number(x: f64) -> String {
+    if x.is_nan() {
+        return "nan".to_string();
+    }
+    if x.is_infinite() {
+        return if x > 0.0 { "inf" } else { "-inf" }.to_string();
+    }
+    let a = x.abs();
+    if a == 0.0 || (POSITIONAL_MIN..POSITIONAL_MAX).contains(&a) {
+        let s = format!("{x}");
+        if s.contains('.') {
+            s
+        } else {
+            format!("{s}.0")
+        }
+    } else {
+        format!("{x:e}")
+    }
+}
+
+fn string(s: &str) -> String {
+    toml::Value::String(s.to_string()).to_string()
+}
+
+fn point(p: Point, dim: usize) -> String {
+    format!(
+        "[{}]",
+        p[..dim]
+            .iter()
+            .map(|x| number(*x))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+}
+
+struct Out {
+    text: String,
+}
+
+impl Out {
+    fn section(&mut self, header: &str) {
+        let _ = write!(self.text, "\n{header}\n");
+    }
+
+    fn key(&mut self, key: &str, value: String, comment: &str) {
+        if comment.is_empty() {
+            let _ = writeln!(self.text, "{key} = {value}");
+        } else {
+            let _ = writeln!(self.text, "{key} = {value}  # {comment}");
+        }
+    }
+}
+
+pub(super) fn write(case: &Case, header_comment: &str) -> String {
+    let mut o = Out {
+        text: String::new(),
+    };
+    for line in header_comment.lines() {
+        let line = line.trim_end();
+        o.text.push_str(if line.is_empty() { "#" } else { "# " });
+        o.text.push_str(line);
+        o.text.push('\n');
+    }
+    o.key("title", string(&case.title), "");
+    let dim = case.dimension();
+
+    o.section("[domain]");
+    o.key("dimension", dim.to_string(), "2 (plane) or 3");
+    if case.domain.dimension == Dimension::Two {
+        let plane = match case.domain.plane {
+            Plane::Strain => "strain",
+            Plane::Stress => "stress",
+        };
+        o.key("plane", string(plane), "\"strain\" | \"stress\"");
+    }
+
+    let d = &case.discretization;
+    o.section("[discretization]");
+    o.key("spacing", number(d.spacing), "m, particle spacing dx");
+    o.key(
+        "smoothing_ratio",
+        number(d.smoothing_ratio),
+        "h = smoothing_ratio * dx",
+    );
+    let kernel = match d.kernel {
+        KernelChoice::CubicSpline => "cubic_spline",
+        KernelChoice::WendlandC2 => "wendland_c2",
+    };
+    o.key(
+        "kernel",
+        string(kernel),
+        "\"cubic_spline\" | \"wendland_c2\"",
+    );
+    o.key(
+        "contact_radius",
+        number(d.contact_radius),
+        "kernel support between bodies, in dx",
+    );
+
+    let s = &case.solver;
+    o.section("[solver]");
+    o.key("end_time", number(s.end_time), "s");
+    o.key("cfl", number(s.cfl), "");
+    let formulation = match s.formulation {
+        Formulation::UpdatedLagrangian => "updated_lagrangian",
+        Formulation::TotalLagrangian => "total_lagrangian",
+    };
+    o.key(
+        "formulation",
+        string(formulation),
+        "\"updated_lagrangian\" | \"total_lagrangian\"",
+    );
+    let contact = match s.contact {
+        ContactModel::KernelRadius => "kernel_radius",
+        ContactModel::Penalty => "penalty",
+    };
+    o.key(
+        "contact",
+        string(contact),
+        "\"kernel_radius\" | \"penalty\"",
+    );
+    let correction = match s.correction {
+        Correction::Cspm => "cspm",
+        Correction::None => "none",
+    };
+    o.key("correction", string(correction), "\"cspm\" | \"none\"");
+    let rate = match s.stress_rate {
+        StressRate::Jaumann => "jaumann",
+        StressRate::None => "none",
+    };
+    o.key("stress_rate", string(rate), "\"jaumann\" | \"none\"");
+    let av = &s.artificial_viscosity;
+    o.key(
+        "artificial_viscosity",
+        format!(
+            "{{ alpha = {}, beta = {}, epsilon = {} }}",
+            number(av.alpha),
+            number(av.beta),
+            number(av.epsilon)
+        ),
+        "",
+    );
+    let stress = match &s.artificial_stress {
+        Some(a) => format!(
+            "{{ epsilon = {}, exponent = {} }}",
+            number(a.epsilon),
+            number(a.exponent)
+        ),
+        None => "false".to_string(),
+    };
+    o.key("artificial_stress", stress, "or false");
+
+    let out = &case.output;
+    o.section("[output]");
+    if let Some(dir) = &out.dir {
+        o.key("dir", string(&dir.to_string_lossy()), "");
+    }
+    o.key("snapshot_interval", number(out.snapshot_interval), "s");
+    o.key("history_interval", number(out.history_interval), "s");
+    let times = out
+        .profile_times
+        .iter()
+        .map(|t| number(*t))
+        .collect::<Vec<_>>()
+        .join(", ");
+    o.key("profile_times", format!("[{times}]"), "s");
+
+    for m in &case.materials {
+        o.section("[[material]]");
+        o.key("name", string(&m.name), "");
+        o.key("density", number(m.density), "kg/m^3");
+        o.key("youngs_modulus", number(m.youngs_modulus), "Pa");
+        o.key("poisson_ratio", number(m.poisson_ratio), "");
+    }
+
+    if let Some(g) = &case.gear_pair {
+        gear_pair(&mut o, g);
+    }
+    for b in &case.bodies {
+        body(&mut o, b, dim);
+    }
+    for p in &case.probes {
+        o.section("[[probe]]");
+        o.key("name", string(&p.name), "");
+        o.key("position", point(p.position, dim), "m");
+    }
+    o.text
+}
+
+fn gear_pair(o: &mut Out, g: &GearPairSpec) {
+    o.section("[gear_pair]");
+    o.key("module", number(g.module), "m");
+    o.key(
+        "pressure_angle_deg",
+        number(g.pressure_angle_deg),
+        "degrees",
+    );
+    o.key("face_width", number(g.face_width), "m");
+    o.key("addendum", number(g.addendum), "h_aP*, in modules");
+    o.key("dedendum", number(g.dedendum), "h_fP*, in modules");
+    o.key("root_radius", number(g.root_radius), "rho_fP*, in modules");
+    o.key(
+        "backlash",
+        number(g.backlash),
+        "m, at the working pitch circle",
+    );
+    let contact = match g.contact {
+        ContactPoint::Pitch => string("pitch"),
+        ContactPoint::RollAngleDeg(a) => number(a),
+    };
+    o.key(
+        "contact",
+        contact,
+        "\"pitch\" or the pinion's roll angle in degrees",
+    );
+    o.key(
+        "initial_gap",
+        number(g.initial_gap),
+        "m, along the line of action",
+    );
+    let teeth = match g.teeth {
+        TeethModelled::Count(n) => n.to_string(),
+        TeethModelled::All => string("all"),
+    };
+    o.key("teeth", teeth, "teeth modelled per gear, or \"all\"");
+    o.key(
+        "rim",
+        number(g.rim),
+        "rim depth below the root circle, in modules",
+    );
+    o.key(
+        "hold_depth",
+        number(g.hold_depth),
+        "held layer at the driven rim, in dx",
+    );
+    o.key("material", string(&g.material), "");
+    let dr = &g.driver;
+    o.key(
+        "driver",
+        format!(
+            "{{ teeth = {}, profile_shift = {}, speed_rpm = {} }}",
+            dr.teeth,
+            number(dr.profile_shift),
+            number(dr.speed_rpm)
+        ),
+        "",
+    );
+    let dn = &g.driven;
+    let fixed = match dn.fixed {
+        DrivenFixed::Rim => "rim",
+        DrivenFixed::None => "none",
+    };
+    o.key(
+        "driven",
+        format!(
+            "{{ teeth = {}, profile_shift = {}, fixed = {} }}",
+            dn.teeth,
+            number(dn.profile_shift),
+            string(fixed)
+        ),
+        "",
+    );
+}
+
+fn body(o: &mut Out, b: &BodySpec, dim: usize) {
+    o.section("[[body]]");
+    o.key("name", string(&b.name), "");
+    o.key("shape", string(b.shape.name()), "");
+    match b.shape {
+        Shape::Rectangle { min, max } | Shape::Box { min, max } => {
+            o.key("min", point(min, dim), "m");
+            o.key("max", point(max, dim), "m");
+            o.key(
+                "center",
+                point(b.rotation_center, dim),
+                "m, centre of the initial rotation",
+            );
+        }
+        Shape::Disc { center, radius } | Shape::Sphere { center, radius } => {
+            o.key("center", point(center, dim), "m");
+            o.key("radius", number(radius), "m");
+        }
+        Shape::Annulus {
+            center,
+            radius,
+            inner_radius,
+        } => {
+            o.key("center", point(center, dim), "m");
+            o.key("radius", number(radius), "m");
+            o.key("inner_radius", number(inner_radius), "m");
+        }
+        Shape::Cylinder {
+            center,
+            radius,
+            inner_radius,
+            axis,
+            length,
+        } => {
+            o.key("center", point(center, dim), "m");
+            o.key("radius", number(radius), "m");
+            if let Some(ri) = inner_radius {
+                o.key("inner_radius", number(ri), "m");
+            }
+            o.key("axis", point(axis, dim), "");
+            o.key("length", number(length), "m");
+        }
+    }
+    o.key("material", string(&b.material), "");
+    o.key("velocity", point(b.velocity, dim), "m/s");
+    if dim == 2 {
+        o.key(
+            "angular_velocity",
+            number(b.angular_velocity[2]),
+            "rad/s, about z",
+        );
+    } else {
+        o.key("angular_velocity", point(b.angular_velocity, dim), "rad/s");
+    }
+    if let Some(f) = &b.fixed {
+        o.key(
+            "fixed",
+            format!(
+                "{{ min = {}, max = {} }}",
+                point(f.min, dim),
+                point(f.max, dim)
+            ),
+            "m, held particles",
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_round_trip_and_read_well() {
+        for (x, s) in [
+            (7870.0, "7870.0"),
+            (0.3, "0.3"),
+            (2e-4, "2e-4"),
+            (206e9, "2.06e11"),
+            (0.0, "0.0"),
+            (-1.5, "-1.5"),
+        ] {
+            assert_eq!(number(x), s);
+        }
+        for x in [0.1 + 0.2, 1.0 / 3.0, 5e-8, 123456.789, -2.5e-300, f64::MAX] {
+            let back: f64 = toml::from_str::<toml::Table>(&format!("x = {}", number(x))).unwrap()
+                ["x"]
+                .as_float()
+                .unwrap();
+            assert_eq!(back, x);
+        }
+    }
+}

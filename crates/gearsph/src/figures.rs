@@ -1,1 +1,0 @@
-//! PNG figures (placeholder until written).

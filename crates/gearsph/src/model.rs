@@ -1,0 +1,262 @@
+//! Building a model from a case: bodies as particles (gear pair from the geometry crate, simple shapes on a
+//! lattice), initial and boundary conditions, probes, and the solver settings. One validated conversion.
+
+use crate::case::{
+    Case, ContactModel, ContactPoint, Correction, DrivenFixed, Formulation, GearPairSpec, Plane, StressRate,
+    TeethModelled,
+};
+use crate::{AppError, AppResult};
+use sph::equations::artificial_stress::ArtificialStress;
+use sph::equations::viscosity::ArtificialViscosity;
+use sph::{BodySetup, ElasticMaterial, SolverSettings, StressState, Vector};
+
+/// The gear pair of a model: geometry, placement and the driven flank line for the tooth-profile stress.
+#[derive(Debug, Clone)]
+pub struct GearModel {
+    /// The pair in mesh.
+    pub pair: gear::GearPair,
+    /// Where the gears are.
+    pub placement: gear::Placement,
+    /// Driver angular velocity (signed, counter-clockwise positive), rad/s.
+    pub driver_omega: f64,
+    /// Points along the driven tooth's contact flank, root to tip, in the placement frame (paper Fig. 10).
+    pub driven_flank: Vec<gear::FlankPoint>,
+    /// Particles held at the driven gear's rim cut.
+    pub held_particles: usize,
+}
+
+/// A model ready to be simulated in dimension `D`.
+#[derive(Debug, Clone)]
+pub struct Model<const D: usize> {
+    /// Bodies (gear bodies are named `driver` and `driven`).
+    pub bodies: Vec<BodySetup<D>>,
+    /// Numerical settings.
+    pub settings: SolverSettings,
+    /// Probes: name and position.
+    pub probes: Vec<(String, Vector<D>)>,
+    /// The gear pair, for gear cases.
+    pub gear: Option<GearModel>,
+}
+
+impl<const D: usize> Model<D> {
+    /// Total number of particles.
+    pub fn particle_count(&self) -> usize {
+        self.bodies.iter().map(|b| b.positions.len()).sum()
+    }
+}
+
+fn material(case: &Case, name: &str, key: &str) -> AppResult<ElasticMaterial> {
+    let m = case.material(name).ok_or_else(|| {
+        AppError::bad_input(format!("{key} = \"{name}\": no such material (define it in a [[material]] table)"))
+    })?;
+    Ok(ElasticMaterial { density: m.density, youngs_modulus: m.youngs_modulus, poisson_ratio: m.poisson_ratio })
+}
+
+/// Converts the case's numerical options into solver settings; refuses options this version does not have.
+pub fn solver_settings(case: &Case, dim: usize) -> AppResult<SolverSettings> {
+    let s = &case.solver;
+    if s.formulation == Formulation::TotalLagrangian {
+        return Err(AppError::bad_input(
+            "solver.formulation = \"total_lagrangian\": not available in this version; allowed: \"updated_lagrangian\"",
+        ));
+    }
+    if s.contact == ContactModel::Penalty {
+        return Err(AppError::bad_input(
+            "solver.contact = \"penalty\": not available in this version; allowed: \"kernel_radius\"",
+        ));
+    }
+    let d = &case.discretization;
+    let av = s.artificial_viscosity;
+    Ok(SolverSettings {
+        spacing: d.spacing,
+        smoothing_ratio: d.smoothing_ratio,
+        contact_radius: d.contact_radius,
+        cfl: s.cfl,
+        stress_state: match (dim, case.domain.plane) {
+            (3, _) => StressState::ThreeD,
+            (_, Plane::Strain) => StressState::PlaneStrain,
+            (_, Plane::Stress) => StressState::PlaneStress,
+        },
+        correction: s.correction == Correction::Cspm,
+        jaumann: s.stress_rate == StressRate::Jaumann,
+        viscosity: (av.alpha > 0.0 || av.beta > 0.0).then_some(ArtificialViscosity {
+            alpha: av.alpha,
+            beta: av.beta,
+            epsilon: av.epsilon,
+        }),
+        artificial_stress: s.artificial_stress.map(|a| ArtificialStress { epsilon: a.epsilon, exponent: a.exponent }),
+        neighbour_skin: 0.2,
+    })
+}
+
+fn vector<const D: usize>(p: &[f64]) -> Vector<D> {
+    Vector::<D>::from_fn(|k, _| p.get(k).copied().unwrap_or(0.0))
+}
+
+/// Builds the model of a case in dimension `D` (which must be the case's dimension).
+pub fn build<const D: usize>(case: &Case) -> AppResult<Model<D>> {
+    let settings = solver_settings(case, D)?;
+    let dx = case.discretization.spacing;
+    let mut bodies = Vec::new();
+    let mut gear_model = None;
+    if let Some(gp) = &case.gear_pair {
+        let (driver, driven, gm) = gear_bodies::<D>(case, gp)?;
+        bodies.push(driver);
+        bodies.push(driven);
+        gear_model = Some(gm);
+    }
+    for (k, b) in case.bodies.iter().enumerate() {
+        bodies.push(simple_body::<D>(case, k, b, dx)?);
+    }
+    if bodies.is_empty() {
+        return Err(AppError::bad_input("the case holds no bodies: add [gear_pair] or [[body]] tables"));
+    }
+    let probes = case.probes.iter().map(|p| (p.name.clone(), vector::<D>(&p.position))).collect();
+    Ok(Model { bodies, settings, probes, gear: gear_model })
+}
+
+/// The gear pair of a case, as the geometry crate makes it.
+pub fn gear_pair(gp: &GearPairSpec) -> AppResult<(gear::GearPair, gear::Placement)> {
+    let rack = gear::BasicRack { addendum: gp.addendum, dedendum: gp.dedendum, root_radius: gp.root_radius };
+    let spec = |teeth: u32, x: f64| {
+        let mut s = gear::GearSpec::new(gp.module, teeth).with_profile_shift(x).with_pressure_angle_deg(gp.pressure_angle_deg);
+        s.rack = rack;
+        s
+    };
+    let with_key = |key: &'static str| move |e: gear::GearError| AppError::bad_input(format!("{key}: {e}"));
+    let g1 = gear::Gear::new(spec(gp.driver.teeth, gp.driver.profile_shift)).map_err(with_key("gear_pair.driver"))?;
+    let g2 = gear::Gear::new(spec(gp.driven.teeth, gp.driven.profile_shift)).map_err(with_key("gear_pair.driven"))?;
+    let pair = gear::GearPair::new(g1, g2, gear::PairSpec { centre_distance: None, backlash: gp.backlash })
+        .map_err(with_key("gear_pair"))?;
+    let contact = match gp.contact {
+        ContactPoint::Pitch => gear::ContactPoint::Pitch,
+        ContactPoint::RollAngleDeg(deg) => gear::ContactPoint::RollAngle(deg.to_radians()),
+    };
+    let placement = pair.place(contact, gp.initial_gap).map_err(with_key("gear_pair.contact"))?;
+    Ok((pair, placement))
+}
+
+fn gear_bodies<const D: usize>(
+    case: &Case,
+    gp: &GearPairSpec,
+) -> AppResult<(BodySetup<D>, BodySetup<D>, GearModel)> {
+    let dx = case.discretization.spacing;
+    let mat = material(case, &gp.material, "gear_pair.material")?;
+    let (pair, placement) = gear_pair(gp)?;
+    let teeth = match gp.teeth {
+        TeethModelled::Count(k) => gear::Teeth::Sector(k),
+        TeethModelled::All => gear::Teeth::All,
+    };
+    let rim_depth = gp.rim * gp.module;
+    let hold = (gp.hold_depth * dx).min(rim_depth);
+    let with_key = |key: &'static str| move |e: gear::GearError| AppError::bad_input(format!("{key}: {e}"));
+    let p1 = pair.driver().particles(teeth, rim_depth, 0.0, dx, &placement.driver).map_err(with_key("gear_pair.driver"))?;
+    let p2 = pair.driven().particles(teeth, rim_depth, hold, dx, &placement.driven).map_err(with_key("gear_pair.driven"))?;
+    let omega = placement.driver_spin * gp.driver_angular_velocity();
+    let centre = placement.driver.centre;
+    let spin = |p: &[f64; 2]| [-omega * (p[1] - centre[1]), omega * (p[0] - centre[0])];
+    let held = |p: &gear::GearParticles| -> Vec<bool> {
+        p.region.iter().map(|r| gp.driven.fixed == DrivenFixed::Rim && *r == gear::Region::RimCut).collect()
+    };
+    let held_count = held(&p2).iter().filter(|&&h| h).count();
+    let (driver, driven) = if D == 2 {
+        let mk = |name: &str, p: &gear::GearParticles, vel: Vec<Vector<D>>, fixed: Vec<bool>| BodySetup {
+            name: name.to_string(),
+            material: mat,
+            positions: p.positions.iter().map(|x| vector::<D>(x)).collect(),
+            particle_volume: p.volume_per_particle,
+            velocities: vel,
+            fixed,
+            surface: p.on_surface.clone(),
+        };
+        let v1 = p1.positions.iter().map(|x| vector::<D>(&spin(x))).collect();
+        (mk("driver", &p1, v1, Vec::new()), mk("driven", &p2, Vec::new(), held(&p2)))
+    } else {
+        let e1 = gear::extrude(&p1, gp.face_width, dx).map_err(with_key("gear_pair.face_width"))?;
+        let e2 = gear::extrude(&p2, gp.face_width, dx).map_err(with_key("gear_pair.face_width"))?;
+        let layers = e2.positions.len() / p2.positions.len().max(1);
+        let held2: Vec<bool> = (0..layers).flat_map(|_| held(&p2)).collect();
+        let mk = |name: &str, p: &gear::GearParticles3, vel: Vec<Vector<D>>, fixed: Vec<bool>| BodySetup {
+            name: name.to_string(),
+            material: mat,
+            positions: p.positions.iter().map(|x| vector::<D>(x)).collect(),
+            particle_volume: p.volume_per_particle,
+            velocities: vel,
+            fixed,
+            surface: p.on_surface.clone(),
+        };
+        let v1 = e1.positions.iter().map(|x| vector::<D>(&spin(&[x[0], x[1]]))).collect();
+        (mk("driver", &e1, v1, Vec::new()), mk("driven", &e2, Vec::new(), held2))
+    };
+    let flank = pair
+        .driven()
+        .flank_line(placement.driven_flank, 200, 0.5 * dx)
+        .into_iter()
+        .map(|f| gear::FlankPoint {
+            point: placement.driven.apply(f.point),
+            surface: placement.driven.apply(f.surface),
+            normal: placement.driven.apply_vector(f.normal),
+            tangent: placement.driven.apply_vector(f.tangent),
+            ..f
+        })
+        .collect();
+    let gm = GearModel { pair, placement, driver_omega: omega, driven_flank: flank, held_particles: held_count };
+    Ok((driver, driven, gm))
+}
+
+fn simple_body<const D: usize>(case: &Case, k: usize, b: &crate::case::BodySpec, dx: f64) -> AppResult<BodySetup<D>> {
+    let key = format!("body[{k}]");
+    let mat = material(case, &b.material, &format!("{key}.material"))?;
+    let (lo, hi) = b.shape.bounding_box();
+    let n: Vec<usize> = (0..D).map(|a| ((hi[a] - lo[a]) / dx).round().max(1.0) as usize).collect();
+    // Lattice of cells of side dx filling the bounding box; the surfaces lie dx/2 outside the outer centres.
+    let start: Vec<f64> = (0..D).map(|a| 0.5 * (lo[a] + hi[a]) - 0.5 * (n[a] as f64 - 1.0) * dx).collect();
+    let total: usize = n.iter().product();
+    let mut positions = Vec::new();
+    for idx in 0..total {
+        let mut rem = idx;
+        let mut p = [0.0; 3];
+        for a in 0..D {
+            p[a] = start[a] + (rem % n[a]) as f64 * dx;
+            rem /= n[a];
+        }
+        if b.shape.contains(p) {
+            positions.push(p);
+        }
+    }
+    if positions.len() < 4 {
+        return Err(AppError::bad_input(format!(
+            "{key}: discretization.spacing = {dx} leaves {} particles in body `{}`; use a finer spacing",
+            positions.len(),
+            b.name
+        )));
+    }
+    let c = b.rotation_center;
+    let w = b.angular_velocity;
+    let velocities = positions
+        .iter()
+        .map(|p| {
+            let r = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
+            let spin = if D == 2 {
+                [-w[2] * r[1], w[2] * r[0], 0.0]
+            } else {
+                [w[1] * r[2] - w[2] * r[1], w[2] * r[0] - w[0] * r[2], w[0] * r[1] - w[1] * r[0]]
+            };
+            vector::<D>(&[b.velocity[0] + spin[0], b.velocity[1] + spin[1], b.velocity[2] + spin[2]])
+        })
+        .collect();
+    let fixed = match &b.fixed {
+        Some(f) => positions.iter().map(|p| (0..D).all(|a| f.min[a] <= p[a] && p[a] <= f.max[a])).collect(),
+        None => Vec::new(),
+    };
+    let volume = dx.powi(D as i32);
+    Ok(BodySetup {
+        name: b.name.clone(),
+        material: mat,
+        positions: positions.iter().map(|p| vector::<D>(p)).collect(),
+        particle_volume: volume,
+        velocities,
+        fixed,
+        surface: Vec::new(),
+    })
+}
