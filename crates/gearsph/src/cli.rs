@@ -41,7 +41,11 @@ pub fn run_args(args: &[String]) -> i32 {
     let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
         Err(e) => {
-            let code = if e.use_stderr() { crate::error::EXIT_BAD_INPUT } else { 0 };
+            let code = if e.use_stderr() {
+                crate::error::EXIT_BAD_INPUT
+            } else {
+                0
+            };
             let _ = e.print();
             return code;
         }

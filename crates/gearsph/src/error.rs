@@ -35,7 +35,10 @@ impl AppError {
 
     /// Wraps an I/O error with the path it concerns.
     pub fn io(path: impl Into<std::path::PathBuf>, source: std::io::Error) -> Self {
-        AppError::Io { path: path.into(), source }
+        AppError::Io {
+            path: path.into(),
+            source,
+        }
     }
 
     /// The process exit code for this error.

@@ -2,8 +2,8 @@
 //! lattice), initial and boundary conditions, probes, and the solver settings. One validated conversion.
 
 use crate::case::{
-    Case, ContactModel, ContactPoint, Correction, DrivenFixed, Formulation, GearPairSpec, Plane, StressRate,
-    TeethModelled,
+    Case, ContactModel, ContactPoint, Correction, DrivenFixed, Formulation, GearPairSpec, Plane,
+    StressRate, TeethModelled,
 };
 use crate::{AppError, AppResult};
 use sph::equations::artificial_stress::ArtificialStress;
@@ -47,9 +47,15 @@ impl<const D: usize> Model<D> {
 
 fn material(case: &Case, name: &str, key: &str) -> AppResult<ElasticMaterial> {
     let m = case.material(name).ok_or_else(|| {
-        AppError::bad_input(format!("{key} = \"{name}\": no such material (define it in a [[material]] table)"))
+        AppError::bad_input(format!(
+            "{key} = \"{name}\": no such material (define it in a [[material]] table)"
+        ))
     })?;
-    Ok(ElasticMaterial { density: m.density, youngs_modulus: m.youngs_modulus, poisson_ratio: m.poisson_ratio })
+    Ok(ElasticMaterial {
+        density: m.density,
+        youngs_modulus: m.youngs_modulus,
+        poisson_ratio: m.poisson_ratio,
+    })
 }
 
 /// Converts the case's numerical options into solver settings; refuses options this version does not have.
@@ -84,7 +90,10 @@ pub fn solver_settings(case: &Case, dim: usize) -> AppResult<SolverSettings> {
             beta: av.beta,
             epsilon: av.epsilon,
         }),
-        artificial_stress: s.artificial_stress.map(|a| ArtificialStress { epsilon: a.epsilon, exponent: a.exponent }),
+        artificial_stress: s.artificial_stress.map(|a| ArtificialStress {
+            epsilon: a.epsilon,
+            exponent: a.exponent,
+        }),
         neighbour_skin: 0.2,
     })
 }
@@ -109,30 +118,59 @@ pub fn build<const D: usize>(case: &Case) -> AppResult<Model<D>> {
         bodies.push(simple_body::<D>(case, k, b, dx)?);
     }
     if bodies.is_empty() {
-        return Err(AppError::bad_input("the case holds no bodies: add [gear_pair] or [[body]] tables"));
+        return Err(AppError::bad_input(
+            "the case holds no bodies: add [gear_pair] or [[body]] tables",
+        ));
     }
-    let probes = case.probes.iter().map(|p| (p.name.clone(), vector::<D>(&p.position))).collect();
-    Ok(Model { bodies, settings, probes, gear: gear_model })
+    let probes = case
+        .probes
+        .iter()
+        .map(|p| (p.name.clone(), vector::<D>(&p.position)))
+        .collect();
+    Ok(Model {
+        bodies,
+        settings,
+        probes,
+        gear: gear_model,
+    })
 }
 
 /// The gear pair of a case, as the geometry crate makes it.
 pub fn gear_pair(gp: &GearPairSpec) -> AppResult<(gear::GearPair, gear::Placement)> {
-    let rack = gear::BasicRack { addendum: gp.addendum, dedendum: gp.dedendum, root_radius: gp.root_radius };
+    let rack = gear::BasicRack {
+        addendum: gp.addendum,
+        dedendum: gp.dedendum,
+        root_radius: gp.root_radius,
+    };
     let spec = |teeth: u32, x: f64| {
-        let mut s = gear::GearSpec::new(gp.module, teeth).with_profile_shift(x).with_pressure_angle_deg(gp.pressure_angle_deg);
+        let mut s = gear::GearSpec::new(gp.module, teeth)
+            .with_profile_shift(x)
+            .with_pressure_angle_deg(gp.pressure_angle_deg);
         s.rack = rack;
         s
     };
-    let with_key = |key: &'static str| move |e: gear::GearError| AppError::bad_input(format!("{key}: {e}"));
-    let g1 = gear::Gear::new(spec(gp.driver.teeth, gp.driver.profile_shift)).map_err(with_key("gear_pair.driver"))?;
-    let g2 = gear::Gear::new(spec(gp.driven.teeth, gp.driven.profile_shift)).map_err(with_key("gear_pair.driven"))?;
-    let pair = gear::GearPair::new(g1, g2, gear::PairSpec { centre_distance: None, backlash: gp.backlash })
-        .map_err(with_key("gear_pair"))?;
+    let with_key =
+        |key: &'static str| move |e: gear::GearError| AppError::bad_input(format!("{key}: {e}"));
+    let g1 = gear::Gear::new(spec(gp.driver.teeth, gp.driver.profile_shift))
+        .map_err(with_key("gear_pair.driver"))?;
+    let g2 = gear::Gear::new(spec(gp.driven.teeth, gp.driven.profile_shift))
+        .map_err(with_key("gear_pair.driven"))?;
+    let pair = gear::GearPair::new(
+        g1,
+        g2,
+        gear::PairSpec {
+            centre_distance: None,
+            backlash: gp.backlash,
+        },
+    )
+    .map_err(with_key("gear_pair"))?;
     let contact = match gp.contact {
         ContactPoint::Pitch => gear::ContactPoint::Pitch,
         ContactPoint::RollAngleDeg(deg) => gear::ContactPoint::RollAngle(deg.to_radians()),
     };
-    let placement = pair.place(contact, gp.initial_gap).map_err(with_key("gear_pair.contact"))?;
+    let placement = pair
+        .place(contact, gp.initial_gap)
+        .map_err(with_key("gear_pair.contact"))?;
     Ok((pair, placement))
 }
 
@@ -149,44 +187,68 @@ fn gear_bodies<const D: usize>(
     };
     let rim_depth = gp.rim * gp.module;
     let hold = (gp.hold_depth * dx).min(rim_depth);
-    let with_key = |key: &'static str| move |e: gear::GearError| AppError::bad_input(format!("{key}: {e}"));
-    let p1 = pair.driver().particles(teeth, rim_depth, 0.0, dx, &placement.driver).map_err(with_key("gear_pair.driver"))?;
-    let p2 = pair.driven().particles(teeth, rim_depth, hold, dx, &placement.driven).map_err(with_key("gear_pair.driven"))?;
+    let with_key =
+        |key: &'static str| move |e: gear::GearError| AppError::bad_input(format!("{key}: {e}"));
+    let p1 = pair
+        .driver()
+        .particles(teeth, rim_depth, 0.0, dx, &placement.driver)
+        .map_err(with_key("gear_pair.driver"))?;
+    let p2 = pair
+        .driven()
+        .particles(teeth, rim_depth, hold, dx, &placement.driven)
+        .map_err(with_key("gear_pair.driven"))?;
     let omega = placement.driver_spin * gp.driver_angular_velocity();
     let centre = placement.driver.centre;
     let spin = |p: &[f64; 2]| [-omega * (p[1] - centre[1]), omega * (p[0] - centre[0])];
     let held = |p: &gear::GearParticles| -> Vec<bool> {
-        p.region.iter().map(|r| gp.driven.fixed == DrivenFixed::Rim && *r == gear::Region::RimCut).collect()
+        p.region
+            .iter()
+            .map(|r| gp.driven.fixed == DrivenFixed::Rim && *r == gear::Region::RimCut)
+            .collect()
     };
     let held_count = held(&p2).iter().filter(|&&h| h).count();
     let (driver, driven) = if D == 2 {
-        let mk = |name: &str, p: &gear::GearParticles, vel: Vec<Vector<D>>, fixed: Vec<bool>| BodySetup {
-            name: name.to_string(),
-            material: mat,
-            positions: p.positions.iter().map(|x| vector::<D>(x)).collect(),
-            particle_volume: p.volume_per_particle,
-            velocities: vel,
-            fixed,
-            surface: p.on_surface.clone(),
+        let mk = |name: &str, p: &gear::GearParticles, vel: Vec<Vector<D>>, fixed: Vec<bool>| {
+            BodySetup {
+                name: name.to_string(),
+                material: mat,
+                positions: p.positions.iter().map(|x| vector::<D>(x)).collect(),
+                particle_volume: p.volume_per_particle,
+                velocities: vel,
+                fixed,
+                surface: p.on_surface.clone(),
+            }
         };
         let v1 = p1.positions.iter().map(|x| vector::<D>(&spin(x))).collect();
-        (mk("driver", &p1, v1, Vec::new()), mk("driven", &p2, Vec::new(), held(&p2)))
+        (
+            mk("driver", &p1, v1, Vec::new()),
+            mk("driven", &p2, Vec::new(), held(&p2)),
+        )
     } else {
         let e1 = gear::extrude(&p1, gp.face_width, dx).map_err(with_key("gear_pair.face_width"))?;
         let e2 = gear::extrude(&p2, gp.face_width, dx).map_err(with_key("gear_pair.face_width"))?;
         let layers = e2.positions.len() / p2.positions.len().max(1);
         let held2: Vec<bool> = (0..layers).flat_map(|_| held(&p2)).collect();
-        let mk = |name: &str, p: &gear::GearParticles3, vel: Vec<Vector<D>>, fixed: Vec<bool>| BodySetup {
-            name: name.to_string(),
-            material: mat,
-            positions: p.positions.iter().map(|x| vector::<D>(x)).collect(),
-            particle_volume: p.volume_per_particle,
-            velocities: vel,
-            fixed,
-            surface: p.on_surface.clone(),
+        let mk = |name: &str, p: &gear::GearParticles3, vel: Vec<Vector<D>>, fixed: Vec<bool>| {
+            BodySetup {
+                name: name.to_string(),
+                material: mat,
+                positions: p.positions.iter().map(|x| vector::<D>(x)).collect(),
+                particle_volume: p.volume_per_particle,
+                velocities: vel,
+                fixed,
+                surface: p.on_surface.clone(),
+            }
         };
-        let v1 = e1.positions.iter().map(|x| vector::<D>(&spin(&[x[0], x[1]]))).collect();
-        (mk("driver", &e1, v1, Vec::new()), mk("driven", &e2, Vec::new(), held2))
+        let v1 = e1
+            .positions
+            .iter()
+            .map(|x| vector::<D>(&spin(&[x[0], x[1]])))
+            .collect();
+        (
+            mk("driver", &e1, v1, Vec::new()),
+            mk("driven", &e2, Vec::new(), held2),
+        )
     };
     let flank = pair
         .driven()
@@ -200,17 +262,32 @@ fn gear_bodies<const D: usize>(
             ..f
         })
         .collect();
-    let gm = GearModel { pair, placement, driver_omega: omega, driven_flank: flank, held_particles: held_count };
+    let gm = GearModel {
+        pair,
+        placement,
+        driver_omega: omega,
+        driven_flank: flank,
+        held_particles: held_count,
+    };
     Ok((driver, driven, gm))
 }
 
-fn simple_body<const D: usize>(case: &Case, k: usize, b: &crate::case::BodySpec, dx: f64) -> AppResult<BodySetup<D>> {
+fn simple_body<const D: usize>(
+    case: &Case,
+    k: usize,
+    b: &crate::case::BodySpec,
+    dx: f64,
+) -> AppResult<BodySetup<D>> {
     let key = format!("body[{k}]");
     let mat = material(case, &b.material, &format!("{key}.material"))?;
     let (lo, hi) = b.shape.bounding_box();
-    let n: Vec<usize> = (0..D).map(|a| ((hi[a] - lo[a]) / dx).round().max(1.0) as usize).collect();
+    let n: Vec<usize> = (0..D)
+        .map(|a| ((hi[a] - lo[a]) / dx).round().max(1.0) as usize)
+        .collect();
     // Lattice of cells of side dx filling the bounding box; the surfaces lie dx/2 outside the outer centres.
-    let start: Vec<f64> = (0..D).map(|a| 0.5 * (lo[a] + hi[a]) - 0.5 * (n[a] as f64 - 1.0) * dx).collect();
+    let start: Vec<f64> = (0..D)
+        .map(|a| 0.5 * (lo[a] + hi[a]) - 0.5 * (n[a] as f64 - 1.0) * dx)
+        .collect();
     let total: usize = n.iter().product();
     let mut positions = Vec::new();
     for idx in 0..total {
@@ -240,13 +317,24 @@ fn simple_body<const D: usize>(case: &Case, k: usize, b: &crate::case::BodySpec,
             let spin = if D == 2 {
                 [-w[2] * r[1], w[2] * r[0], 0.0]
             } else {
-                [w[1] * r[2] - w[2] * r[1], w[2] * r[0] - w[0] * r[2], w[0] * r[1] - w[1] * r[0]]
+                [
+                    w[1] * r[2] - w[2] * r[1],
+                    w[2] * r[0] - w[0] * r[2],
+                    w[0] * r[1] - w[1] * r[0],
+                ]
             };
-            vector::<D>(&[b.velocity[0] + spin[0], b.velocity[1] + spin[1], b.velocity[2] + spin[2]])
+            vector::<D>(&[
+                b.velocity[0] + spin[0],
+                b.velocity[1] + spin[1],
+                b.velocity[2] + spin[2],
+            ])
         })
         .collect();
     let fixed = match &b.fixed {
-        Some(f) => positions.iter().map(|p| (0..D).all(|a| f.min[a] <= p[a] && p[a] <= f.max[a])).collect(),
+        Some(f) => positions
+            .iter()
+            .map(|p| (0..D).all(|a| f.min[a] <= p[a] && p[a] <= f.max[a]))
+            .collect(),
         None => Vec::new(),
     };
     let volume = dx.powi(D as i32);

@@ -7,9 +7,14 @@ use std::path::Path;
 /// Writes `bytes` to `path` atomically: into `<path>.tmp` first, then renamed, so that a killed process never
 /// leaves a truncated file behind.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> AppResult<()> {
-    let tmp = path.with_extension(format!("{}.tmp", path.extension().and_then(|e| e.to_str()).unwrap_or("")));
+    let tmp = path.with_extension(format!(
+        "{}.tmp",
+        path.extension().and_then(|e| e.to_str()).unwrap_or("")
+    ));
     let mut f = std::fs::File::create(&tmp).map_err(|e| AppError::io(&tmp, e))?;
-    f.write_all(bytes).and_then(|_| f.sync_all()).map_err(|e| AppError::io(&tmp, e))?;
+    f.write_all(bytes)
+        .and_then(|_| f.sync_all())
+        .map_err(|e| AppError::io(&tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| AppError::io(path, e))
 }
 
@@ -25,7 +30,10 @@ pub struct Table {
 impl Table {
     /// An empty table with these columns.
     pub fn new(columns: Vec<String>) -> Self {
-        Table { columns, rows: Vec::new() }
+        Table {
+            columns,
+            rows: Vec::new(),
+        }
     }
 
     /// The values of one column.
@@ -50,7 +58,10 @@ impl Table {
 /// Prepares the output directory: refuses an existing, non-empty one unless `force`.
 pub fn prepare_dir(dir: &Path, force: bool) -> AppResult<()> {
     if dir.exists() {
-        let non_empty = std::fs::read_dir(dir).map_err(|e| AppError::io(dir, e))?.next().is_some();
+        let non_empty = std::fs::read_dir(dir)
+            .map_err(|e| AppError::io(dir, e))?
+            .next()
+            .is_some();
         if non_empty && !force {
             return Err(AppError::bad_input(format!(
                 "output directory {} exists and is not empty; pass --force to overwrite it, or --out DIR",

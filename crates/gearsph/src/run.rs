@@ -44,8 +44,10 @@ pub struct FieldFrame {
 /// Stress along the driven tooth's flank at one time.
 #[derive(Debug, Clone)]
 pub struct Profile {
-    /// Simulated time, s.
+    /// The requested profile time (output.profile_times), s.
     pub time: f64,
+    /// The simulated time of the step it was taken at (the first at or after `time`), s.
+    pub sampled_time: f64,
     /// Columns `radius_m, arc_length_m, von_mises_pa, sigma_xx_pa, sigma_normal_pa, sigma_tangential_pa`.
     pub table: Table,
 }
@@ -97,8 +99,19 @@ fn build_solver<K: Kernel, const D: usize>(case: &Case) -> AppResult<(Model<D>, 
 fn describe<K: Kernel, const D: usize>(case: &Case) -> AppResult<String> {
     let (model, solver) = build_solver::<K, D>(case)?;
     let mut s = String::new();
-    s.push_str(&format!("case: {}\n", if case.title.is_empty() { "(untitled)" } else { &case.title }));
-    s.push_str(&format!("dimension: {D}, kernel: {}, spacing: {:.4} mm\n", K::NAME, case.discretization.spacing * 1e3));
+    s.push_str(&format!(
+        "case: {}\n",
+        if case.title.is_empty() {
+            "(untitled)"
+        } else {
+            &case.title
+        }
+    ));
+    s.push_str(&format!(
+        "dimension: {D}, kernel: {}, spacing: {:.4} mm\n",
+        K::NAME,
+        case.discretization.spacing * 1e3
+    ));
     for (b, setup) in model.bodies.iter().enumerate() {
         let fixed = setup.fixed.iter().filter(|&&f| f).count();
         s.push_str(&format!(
@@ -157,7 +170,14 @@ fn history_columns(names: &[String], dim: usize) -> Vec<String> {
     .map(|s| s.to_string())
     .collect();
     for n in names {
-        for q in ["max_von_mises_pa", "max_sigma_xx_pa", "min_sigma_xx_pa", "kinetic_energy_j", "vx_m_s", "vy_m_s"] {
+        for q in [
+            "max_von_mises_pa",
+            "max_sigma_xx_pa",
+            "min_sigma_xx_pa",
+            "kinetic_energy_j",
+            "vx_m_s",
+            "vy_m_s",
+        ] {
             c.push(format!("{n}.{q}"));
         }
         if dim == 3 {
@@ -168,7 +188,14 @@ fn history_columns(names: &[String], dim: usize) -> Vec<String> {
 }
 
 fn probe_columns(dim: usize) -> Vec<String> {
-    let mut c: Vec<&str> = vec!["time_s", "probe", "sigma_xx_pa", "sigma_yy_pa", "sigma_zz_pa", "sigma_xy_pa"];
+    let mut c: Vec<&str> = vec![
+        "time_s",
+        "probe",
+        "sigma_xx_pa",
+        "sigma_yy_pa",
+        "sigma_zz_pa",
+        "sigma_xy_pa",
+    ];
     if dim == 3 {
         c.extend(["sigma_xz_pa", "sigma_yz_pa"]);
     }
@@ -186,14 +213,29 @@ impl<const D: usize> Recorder<D> {
         let mut row = vec![solver.time()];
         let max_vm = stats.iter().map(|b| b.max_von_mises).fold(0.0, f64::max);
         row.push(max_vm);
-        row.push(stats.iter().map(|b| b.max_sigma_xx).fold(f64::NEG_INFINITY, f64::max));
-        row.push(stats.iter().map(|b| b.min_sigma_xx).fold(f64::INFINITY, f64::min));
+        row.push(
+            stats
+                .iter()
+                .map(|b| b.max_sigma_xx)
+                .fold(f64::NEG_INFINITY, f64::max),
+        );
+        row.push(
+            stats
+                .iter()
+                .map(|b| b.min_sigma_xx)
+                .fold(f64::INFINITY, f64::min),
+        );
         row.push(stats.iter().map(|b| b.kinetic_energy).sum());
         row.push(stats.iter().map(|b| b.strain_energy).sum());
         // Equal and opposite forces act on the bodies in contact: half the sum of magnitudes.
         row.push(0.5 * forces.iter().map(|f| f.norm()).sum::<f64>());
         for b in &stats {
-            row.extend([b.max_von_mises, b.max_sigma_xx, b.min_sigma_xx, b.kinetic_energy]);
+            row.extend([
+                b.max_von_mises,
+                b.max_sigma_xx,
+                b.min_sigma_xx,
+                b.kinetic_energy,
+            ]);
             let v = b.com_velocity();
             row.extend(v.iter().copied());
         }
@@ -212,7 +254,12 @@ impl<const D: usize> Recorder<D> {
             match s {
                 Some(s) => {
                     let st = s.stress;
-                    r.extend([st[(0, 0)], st[(1, 1)], if D == 3 { st[(2, 2)] } else { s.stress_zz }, st[(0, 1)]]);
+                    r.extend([
+                        st[(0, 0)],
+                        st[(1, 1)],
+                        if D == 3 { st[(2, 2)] } else { s.stress_zz },
+                        st[(0, 1)],
+                    ]);
                     if D == 3 {
                         r.extend([st[(0, 2)], st[(1, 2)]]);
                     }
@@ -228,8 +275,8 @@ impl<const D: usize> Recorder<D> {
     fn write_snapshot<K: Kernel>(&mut self, solver: &Solver<K, D>, dir: &Path) -> AppResult<()> {
         let p = solver.particles();
         let n = p.len();
-        let points: Vec<[f64; 3]> = p.position.iter().map(|x| pad3(x)).collect();
-        let velocity: Vec<f64> = p.velocity.iter().flat_map(|v| pad3(v)).collect();
+        let points: Vec<[f64; 3]> = p.position.iter().map(pad3).collect();
+        let velocity: Vec<f64> = p.velocity.iter().flat_map(pad3).collect();
         let mut stress = Vec::with_capacity(9 * n);
         for i in 0..n {
             let s = &p.stress[i];
@@ -253,12 +300,36 @@ impl<const D: usize> Recorder<D> {
             &dir.join(&name),
             &points,
             &[
-                Field { name: "velocity", components: 3, data: FieldData::F64(&velocity) },
-                Field { name: "stress", components: 9, data: FieldData::F64(&stress) },
-                Field { name: "von_mises", components: 1, data: FieldData::F64(&vm) },
-                Field { name: "density", components: 1, data: FieldData::F64(&p.density) },
-                Field { name: "body", components: 1, data: FieldData::I32(&body) },
-                Field { name: "fixed", components: 1, data: FieldData::U8(&fixed) },
+                Field {
+                    name: "velocity",
+                    components: 3,
+                    data: FieldData::F64(&velocity),
+                },
+                Field {
+                    name: "stress",
+                    components: 9,
+                    data: FieldData::F64(&stress),
+                },
+                Field {
+                    name: "von_mises",
+                    components: 1,
+                    data: FieldData::F64(&vm),
+                },
+                Field {
+                    name: "density",
+                    components: 1,
+                    data: FieldData::F64(&p.density),
+                },
+                Field {
+                    name: "body",
+                    components: 1,
+                    data: FieldData::I32(&body),
+                },
+                Field {
+                    name: "fixed",
+                    components: 1,
+                    data: FieldData::U8(&fixed),
+                },
             ],
         )?;
         self.pvd.push((solver.time(), name));
@@ -274,16 +345,35 @@ impl<const D: usize> Recorder<D> {
         Ok(())
     }
 
-    fn record_profile<K: Kernel>(&mut self, solver: &Solver<K, D>, gear: &GearModel) {
-        let points: Vec<Vector<D>> =
-            gear.driven_flank.iter().map(|f| Vector::<D>::from_fn(|k, _| if k < 2 { f.point[k] } else { 0.0 })).collect();
+    fn record_profile<K: Kernel>(
+        &mut self,
+        solver: &Solver<K, D>,
+        gear: &GearModel,
+        requested: f64,
+    ) {
+        let points: Vec<Vector<D>> = gear
+            .driven_flank
+            .iter()
+            .map(|f| Vector::<D>::from_fn(|k, _| if k < 2 { f.point[k] } else { 0.0 }))
+            .collect();
         let mut table = Table::new(
-            ["radius_m", "arc_length_m", "von_mises_pa", "sigma_xx_pa", "sigma_normal_pa", "sigma_tangential_pa"]
-                .iter()
-                .map(|s| s.to_string())
-                .collect(),
+            [
+                "radius_m",
+                "arc_length_m",
+                "von_mises_pa",
+                "sigma_xx_pa",
+                "sigma_normal_pa",
+                "sigma_tangential_pa",
+            ]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
         );
-        for (f, s) in gear.driven_flank.iter().zip(interpolate(solver, &points, Some(1))) {
+        for (f, s) in gear
+            .driven_flank
+            .iter()
+            .zip(interpolate(solver, &points, Some(1)))
+        {
             let Some(s) = s else { continue };
             let n = Vector::<D>::from_fn(|k, _| if k < 2 { f.normal[k] } else { 0.0 });
             let t = Vector::<D>::from_fn(|k, _| if k < 2 { f.tangent[k] } else { 0.0 });
@@ -296,7 +386,11 @@ impl<const D: usize> Recorder<D> {
                 t.dot(&(s.stress * t)),
             ]);
         }
-        self.profiles.push(Profile { time: solver.time(), table });
+        self.profiles.push(Profile {
+            time: requested,
+            sampled_time: solver.time(),
+            table,
+        });
     }
 }
 
@@ -319,7 +413,10 @@ fn run_model<K: Kernel, const D: usize>(case: &Case, opts: &RunOptions) -> AppRe
         env!("CARGO_PKG_VERSION"),
         opts.command_line.replace('\n', " ")
     );
-    write_atomic(&dir.join("case.toml"), case.to_resolved_toml(&header).as_bytes())?;
+    write_atomic(
+        &dir.join("case.toml"),
+        case.to_resolved_toml(&header).as_bytes(),
+    )?;
     let names: Vec<String> = model.bodies.iter().map(|b| b.name.clone()).collect();
     let mut rec = Recorder::<D> {
         history: Table::new(history_columns(&names, D)),
@@ -352,7 +449,7 @@ fn run_model<K: Kernel, const D: usize>(case: &Case, opts: &RunOptions) -> AppRe
         }
         while next_profile < profile_times.len() && t >= profile_times[next_profile] - 1e-15 {
             if let Some(g) = &model.gear {
-                rec.record_profile(&solver, g);
+                rec.record_profile(&solver, g, profile_times[next_profile]);
             }
             next_profile += 1;
         }
@@ -367,7 +464,11 @@ fn run_model<K: Kernel, const D: usize>(case: &Case, opts: &RunOptions) -> AppRe
             if let Some(b) = &bar {
                 b.set_position((solver.time() / end * 1000.0) as u64);
                 let rate = n as f64 * solver.step_count() as f64 / started.elapsed().as_secs_f64();
-                b.set_message(format!("t = {:.2} us, {:.2e} particle-steps/s", solver.time() * 1e6, rate));
+                b.set_message(format!(
+                    "t = {:.2} us, {:.2e} particle-steps/s",
+                    solver.time() * 1e6,
+                    rate
+                ));
             }
         }
     }
@@ -378,7 +479,10 @@ fn run_model<K: Kernel, const D: usize>(case: &Case, opts: &RunOptions) -> AppRe
     write_atomic(&dir.join("history.csv"), rec.history.to_csv().as_bytes())?;
     write_probes(&rec.probes, &model, dir)?;
     for p in &rec.profiles {
-        write_atomic(&dir.join(profile_file_name(p.time)), p.table.to_csv().as_bytes())?;
+        write_atomic(
+            &dir.join(profile_file_name(p.time)),
+            p.table.to_csv().as_bytes(),
+        )?;
     }
     let steps = solver.step_count();
     let mut summary = json!({
@@ -425,7 +529,7 @@ fn run_model<K: Kernel, const D: usize>(case: &Case, opts: &RunOptions) -> AppRe
                 let vm = p.table.column("von_mises_pa").unwrap_or_default();
                 let r = p.table.column("radius_m").unwrap_or_default();
                 let (k, max) = vm.iter().enumerate().fold((0, 0.0), |acc, (k, &v)| if v > acc.1 { (k, v) } else { acc });
-                json!({"time_s": p.time, "max_von_mises_pa": max, "max_radius_m": r.get(k).copied().unwrap_or(f64::NAN),
+                json!({"time_s": p.time, "sampled_time_s": p.sampled_time, "max_von_mises_pa": max, "max_radius_m": r.get(k).copied().unwrap_or(f64::NAN),
                        "file": profile_file_name(p.time)})
             })
             .collect::<Vec<_>>()
@@ -481,7 +585,10 @@ pub fn format_us(t: f64) -> String {
 }
 
 fn unix_seconds() -> f64 {
-    std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs_f64()).unwrap_or(0.0)
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs_f64())
+        .unwrap_or(0.0)
 }
 
 fn progress_bar(show: bool, _end: f64) -> Option<indicatif::ProgressBar> {

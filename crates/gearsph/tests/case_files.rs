@@ -491,7 +491,7 @@ fn malformed_cases_name_the_offending_key() {
         ("[gear_pair]\ndriver = { speed = 60 }\n", &["gear_pair.driver.speed", "speed_rpm"]),
         ("[gear_pair]\ndriven = { speed_rpm = 60 }\n", &["gear_pair.driven.speed_rpm", "driver"]),
         ("[solver]\nartificial_viscosity = { alpha = 1, gamma = 2 }\n", &["solver.artificial_viscosity.gamma"]),
-        ("[[material]]\nname = \"steel\"\nyoungs = 1e9\n", &["material[0].youngs", "youngs_modulus"]),
+        ("[[material]]\nname = \"steel\"\nyoungs = 1e9\n", &["material[steel].youngs", "youngs_modulus"]),
         ("[[probe]]\nname = \"p\"\nposition = [0, 0]\nradius = 1\n", &["probe[0].radius", "unknown key"]),
         // Wrong types.
         ("[solver]\ncfl = \"fast\"\n", &["solver.cfl = \"fast\": expected a number"]),
@@ -533,8 +533,8 @@ fn malformed_cases_name_the_offending_key() {
         ("[gear_pair]\nmodule = 0\n", &["gear_pair.module = 0.0", "> 0"]),
         ("[gear_pair]\npressure_angle_deg = 45\n", &["gear_pair.pressure_angle_deg = 45.0", "[10, 35]"]),
         ("[gear_pair]\npressure_angle_deg = 5\n", &["gear_pair.pressure_angle_deg = 5.0"]),
-        ("[gear_pair]\ndriver = { teeth = 4 }\n", &["gear_pair.driver.teeth = 4.0", ">= 5"]),
-        ("[gear_pair]\ndriven = { teeth = 3 }\n", &["gear_pair.driven.teeth = 3.0"]),
+        ("[gear_pair]\ndriver = { teeth = 4 }\n", &["gear_pair.driver.teeth = 4", ">= 5"]),
+        ("[gear_pair]\ndriven = { teeth = 3 }\n", &["gear_pair.driven.teeth = 3"]),
         ("[gear_pair]\nrim = 0\n", &["gear_pair.rim = 0.0", "> 0"]),
         ("[gear_pair]\nhold_depth = -1\n", &["gear_pair.hold_depth = -1.0"]),
         ("[gear_pair]\ninitial_gap = -1e-6\n", &["gear_pair.initial_gap = -1e-6", ">= 0"]),
@@ -548,7 +548,7 @@ fn malformed_cases_name_the_offending_key() {
         ("[gear_pair]\nmaterial = \"brass\"\n", &["gear_pair.material = \"brass\"", "no such material", "\"steel\""]),
         (
             "[[material]]\nname = \"al\"\ndensity = 2700\n",
-            &["material[0].youngs_modulus: missing", "material[0].poisson_ratio: missing"],
+            &["material[al].youngs_modulus: missing", "material[al].poisson_ratio: missing"],
         ),
         ("[[material]]\ndensity = 2700\n", &["material[0].name: missing"]),
         (

@@ -252,10 +252,10 @@ fn box_ring_overlap(
     tol: f64,
 ) -> bool {
     let (mut near, mut far) = (0.0, 0.0);
-    for i in 0..axes {
-        let below = (bx.0[i] - c[i]).max(0.0).max(c[i] - bx.1[i]);
+    for ((ci, lo), hi) in c.iter().zip(bx.0).zip(bx.1).take(axes) {
+        let below = (lo - ci).max(0.0).max(ci - hi);
         near += below * below;
-        let most = (c[i] - bx.0[i]).abs().max((c[i] - bx.1[i]).abs());
+        let most = (ci - lo).abs().max((ci - hi).abs());
         far += most * most;
     }
     near.sqrt() < outer - tol && far.sqrt() > inner + tol

@@ -24,6 +24,7 @@ mod validate;
 
 use std::fmt;
 use std::path::{Path, PathBuf};
+pub use validate::MIN_PARTICLES_ACROSS;
 
 /// A point or vector in metres (or rad/s for angular velocities), padded with zeros beyond the case's dimension.
 pub type Point = [f64; 3];

@@ -378,7 +378,10 @@ fn materials(p: &mut Vec<Problem>, root: &mut TableReader) -> Vec<Material> {
     let mut steel_defined = false;
     for (i, mut t) in root.array_of_tables(p, "material").into_iter().enumerate() {
         let name = match t.string(p, "name") {
-            Ok(Some(n)) => n.to_string(),
+            Ok(Some(n)) => {
+                t.rename(format!("material[{n}]"));
+                n.to_string()
+            }
             Ok(None) => {
                 p.push(Problem::new(
                     t.key("name"),

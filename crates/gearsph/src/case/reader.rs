@@ -40,6 +40,11 @@ impl<'a> TableReader<'a> {
         }
     }
 
+    /// Renames the table in messages, e.g. `material[0]` to `material[steel]` once the name is known.
+    pub(super) fn rename(&mut self, path: String) {
+        self.path = path;
+    }
+
     /// Whether the table holds `key`; does not make `key` known.
     pub(super) fn has(&self, key: &str) -> bool {
         self.table.is_some_and(|t| t.contains_key(key))
@@ -363,7 +368,7 @@ pub(super) fn suggest<'c>(word: &str, candidates: &[&'c str]) -> Option<&'c str>
         let d = edit_distance(&w, &c.to_lowercase());
         let close = (d <= 2 && d < c.chars().count())
             || (w.len() >= 3 && (c.contains(w.as_str()) || w.contains(c)));
-        if close && best.map_or(true, |(bd, _)| d < bd) {
+        if close && best.is_none_or(|(bd, _)| d < bd) {
             best = Some((d, c));
         }
     }

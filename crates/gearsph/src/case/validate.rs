@@ -287,7 +287,10 @@ fn gear_pair(c: &mut Checker, g: &GearPairSpec) {
         ("gear_pair.driver.teeth", g.driver.teeth),
         ("gear_pair.driven.teeth", g.driven.teeth),
     ] {
-        c.require(z >= 5, key, f64::from(z), ">= 5");
+        if z < 5 {
+            c.problems
+                .push(Problem::with_value(key, z.to_string(), "must be >= 5"));
+        }
     }
     if let TeethModelled::Count(n) = g.teeth {
         let most = g.driver.teeth.min(g.driven.teeth).max(1);

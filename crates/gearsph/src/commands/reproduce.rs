@@ -50,7 +50,13 @@ pub fn reproduce_command(a: &ReproduceArgs) -> AppResult<()> {
         let case = embedded_case(&name, &overrides)?;
         let dir = a.out.join(&name);
         println!("running {name} ...");
-        let opts = RunOptions { out_dir: dir.clone(), force: a.force, progress: true, figures: true, command_line: command_line() };
+        let opts = RunOptions {
+            out_dir: dir.clone(),
+            force: a.force,
+            progress: true,
+            figures: true,
+            command_line: command_line(),
+        };
         let r = run_case(&case, &opts)?;
         print_result_line(&dir, &r.summary);
         runs.push((format!("{rpm:.0} rpm"), r));
@@ -65,7 +71,10 @@ pub fn reproduce_command(a: &ReproduceArgs) -> AppResult<()> {
 
 fn report_text(runs: &[(String, RunResult)]) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "# gearsph: Imin & Geni (2014) gear meshing impact study\n");
+    let _ = writeln!(
+        s,
+        "# gearsph: Imin & Geni (2014) gear meshing impact study\n"
+    );
     if let Some(g) = runs.first().map(|r| &r.1.summary["gear_pair"]) {
         let _ = writeln!(
             s,
@@ -79,10 +88,19 @@ fn report_text(runs: &[(String, RunResult)]) -> String {
     }
     let _ = writeln!(s, "| speed | particles | steps | peak von Mises [MPa] | at [us] | peak contact force [N/m] | profile max [MPa] | at radius [mm] | distance from pitch circle [mm] |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
-    let base = runs.first().map(|r| r.1.summary["peak_von_mises_pa"].as_f64().unwrap_or(f64::NAN));
+    let base = runs.first().map(|r| {
+        r.1.summary["peak_von_mises_pa"]
+            .as_f64()
+            .unwrap_or(f64::NAN)
+    });
     for (label, r) in runs {
         let sm = &r.summary;
-        let force = r.history.column("contact_force_n").unwrap_or_default().into_iter().fold(0.0, f64::max);
+        let force = r
+            .history
+            .column("contact_force_n")
+            .unwrap_or_default()
+            .into_iter()
+            .fold(0.0, f64::max);
         let prof = &sm["profiles"][0];
         let pr = prof["max_radius_m"].as_f64().unwrap_or(f64::NAN);
         let pitch = r.driven_pitch_radius.unwrap_or(f64::NAN);
@@ -100,9 +118,16 @@ fn report_text(runs: &[(String, RunResult)]) -> String {
         );
     }
     if let Some(b) = base {
-        let _ = writeln!(s, "\nLinearity of the peak von Mises stress in the impact speed (ideal: 1, 2, 4):");
+        let _ = writeln!(
+            s,
+            "\nLinearity of the peak von Mises stress in the impact speed (ideal: 1, 2, 4):"
+        );
         for (label, r) in runs {
-            let _ = writeln!(s, "- {label}: {:.3}", r.summary["peak_von_mises_pa"].as_f64().unwrap_or(f64::NAN) / b);
+            let _ = writeln!(
+                s,
+                "- {label}: {:.3}",
+                r.summary["peak_von_mises_pa"].as_f64().unwrap_or(f64::NAN) / b
+            );
         }
     }
     let _ = writeln!(s, "\nFigures: `figures/max_stress_vs_time.png` (Fig. 7), `figures/von_mises_waves.png` (Fig. 8), `figures/fields_10us.png` (Fig. 9), `figures/profile_10us.png` (Fig. 10).");

@@ -51,10 +51,14 @@ pub struct InitArgs {
 pub fn set_threads(threads: Option<usize>) -> AppResult<()> {
     if let Some(n) = threads {
         if n == 0 {
-            return Err(AppError::bad_input("--threads 0: the thread count must be at least 1"));
+            return Err(AppError::bad_input(
+                "--threads 0: the thread count must be at least 1",
+            ));
         }
         // A second initialisation (tests calling run twice) keeps the first pool; that is harmless.
-        let _ = rayon::ThreadPoolBuilder::new().num_threads(n).build_global();
+        let _ = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global();
     }
     Ok(())
 }
@@ -117,11 +121,21 @@ pub fn cases_command() -> AppResult<()> {
 /// Writes an embedded case out for editing.
 pub fn init_command(a: &InitArgs) -> AppResult<()> {
     let c = embedded::get(&a.name).ok_or_else(|| {
-        AppError::bad_input(format!("init {}: no such embedded case; allowed: {}", a.name, embedded::names().join(", ")))
+        AppError::bad_input(format!(
+            "init {}: no such embedded case; allowed: {}",
+            a.name,
+            embedded::names().join(", ")
+        ))
     })?;
-    let path = a.output.clone().unwrap_or_else(|| PathBuf::from(format!("{}.toml", c.name)));
+    let path = a
+        .output
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("{}.toml", c.name)));
     if path.exists() {
-        return Err(AppError::bad_input(format!("{} exists; choose another --output", path.display())));
+        return Err(AppError::bad_input(format!(
+            "{} exists; choose another --output",
+            path.display()
+        )));
     }
     std::fs::write(&path, c.text).map_err(|e| AppError::io(&path, e))?;
     println!("wrote {}", path.display());
@@ -130,6 +144,7 @@ pub fn init_command(a: &InitArgs) -> AppResult<()> {
 
 /// Loads an embedded case by name with overrides (used by `reproduce`).
 pub fn embedded_case(name: &str, overrides: &[String]) -> AppResult<Case> {
-    let c = embedded::get(name).ok_or_else(|| AppError::bad_input(format!("no embedded case `{name}`")))?;
+    let c = embedded::get(name)
+        .ok_or_else(|| AppError::bad_input(format!("no embedded case `{name}`")))?;
     Case::from_toml(c.text, name, overrides).map_err(AppError::from)
 }

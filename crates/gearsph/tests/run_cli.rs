@@ -1,0 +1,154 @@
+//! End-to-end runs through the command line: outputs and their columns, bad input, the gear case.
+
+use std::path::PathBuf;
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("gearsph-run-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn run(args: &[&str]) -> i32 {
+    let mut v = vec!["gearsph".to_string()];
+    v.extend(args.iter().map(|s| s.to_string()));
+    gearsph::cli::run_args(&v)
+}
+
+#[test]
+fn block_impact_writes_every_output_with_the_contract_columns() {
+    let out = temp_dir("blocks");
+    let code = run(&[
+        "run",
+        "block-impact",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "solver.end_time=0.5e-6",
+        "--set",
+        "discretization.spacing=0.5e-3",
+        "--set",
+        "output.profile_times=[]",
+        "--no-figures",
+    ]);
+    assert_eq!(code, 0);
+    for f in [
+        "case.toml",
+        "history.csv",
+        "probes.csv",
+        "snapshots.pvd",
+        "summary.json",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let header = history.lines().next().unwrap();
+    for c in [
+        "time_s",
+        "max_von_mises_pa",
+        "max_sigma_xx_pa",
+        "min_sigma_xx_pa",
+        "kinetic_energy_j",
+        "strain_energy_j",
+        "contact_force_n",
+    ] {
+        assert!(
+            header.split(',').any(|h| h == c),
+            "history.csv lacks {c}: {header}"
+        );
+    }
+    assert!(history.lines().count() > 5);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for k in [
+        "particles",
+        "steps",
+        "wall_time_s",
+        "particle_steps_per_second",
+        "peak_von_mises_pa",
+        "peak_time_s",
+        "peak_position_m",
+    ] {
+        assert!(summary.get(k).is_some(), "summary.json lacks {k}");
+    }
+    // The blocks meet at 1 m/s: the peak stress is of the order of rho c v / 2 = 23 MPa.
+    let peak = summary["peak_von_mises_pa"].as_f64().unwrap();
+    assert!(peak > 5e6 && peak < 1e8, "{peak}");
+    // The resolved case parses back.
+    let resolved = std::fs::read_to_string(out.join("case.toml")).unwrap();
+    assert!(gearsph::case::Case::from_toml(&resolved, "case.toml", &[]).is_ok());
+    // An existing output directory is not overwritten without --force.
+    assert_eq!(
+        run(&[
+            "run",
+            "block-impact",
+            "--out",
+            out.to_str().unwrap(),
+            "--set",
+            "solver.end_time=1e-7"
+        ]),
+        2
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn gear_case_writes_the_tooth_profile_and_gear_data() {
+    let out = temp_dir("gears");
+    let code = run(&[
+        "run",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "solver.end_time=0.3e-6",
+        "--set",
+        "discretization.spacing=0.4e-3",
+        "--set",
+        "output.profile_times=[0.2e-6]",
+    ]);
+    assert_eq!(code, 0);
+    let profile = std::fs::read_to_string(out.join("profile_0.2us.csv")).unwrap();
+    assert!(profile.starts_with(
+        "radius_m,arc_length_m,von_mises_pa,sigma_xx_pa,sigma_normal_pa,sigma_tangential_pa"
+    ));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let g = &summary["gear_pair"];
+    assert!((g["center_distance_m"].as_f64().unwrap() - 0.126).abs() < 1e-9);
+    assert!((g["driven_working_pitch_radius_m"].as_f64().unwrap() - 0.084).abs() < 1e-9);
+    assert_eq!(summary["profiles"].as_array().unwrap().len(), 1);
+    assert!(out.join("figures/max_stress.png").is_file());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn bad_input_exits_with_code_2() {
+    let out = temp_dir("bad");
+    assert_eq!(
+        run(&["run", "no-such-case.toml", "--out", out.to_str().unwrap()]),
+        2
+    );
+    assert_eq!(
+        run(&[
+            "run",
+            "--set",
+            "solver.cfl=2",
+            "--out",
+            out.to_str().unwrap()
+        ]),
+        2
+    );
+    assert_eq!(
+        run(&[
+            "run",
+            "--set",
+            "solver.formulation=\"total_lagrangian\"",
+            "--out",
+            out.to_str().unwrap()
+        ]),
+        2
+    );
+    assert_eq!(run(&["check", "--set", "gear_pair.driver.teeth=3"]), 2);
+    assert_eq!(run(&["run", "--threads", "0"]), 2);
+    assert!(!out.exists(), "nothing is written for bad input");
+    assert_eq!(run(&["check"]), 0);
+}
