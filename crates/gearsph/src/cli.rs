@@ -22,6 +22,8 @@ pub enum Command {
     Check(crate::commands::run_cmd::CheckArgs),
     /// List the embedded cases.
     Cases,
+    /// Measure solver throughput (particle-steps per second) on 2D and 3D blocks.
+    Bench(crate::commands::bench::BenchArgs),
     /// Write an embedded case to a file for editing.
     Init(crate::commands::run_cmd::InitArgs),
     /// Print a gear's ISO 21771 data, or export its outline or particles.
@@ -71,6 +73,7 @@ fn dispatch(cli: Cli) -> crate::AppResult<()> {
         Command::Reproduce(a) => reproduce::reproduce_command(&a),
         Command::Check(a) => run_cmd::check_command(&a),
         Command::Cases => run_cmd::cases_command(),
+        Command::Bench(a) => crate::commands::bench::bench_command(&a),
         Command::Init(a) => run_cmd::init_command(&a),
         Command::Gear(a) => crate::commands::gear_cmd::gear_command(&a),
         Command::Pair(a) => crate::commands::gear_cmd::pair_command(&a),

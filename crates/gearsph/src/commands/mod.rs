@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod bench;
 pub mod gear_cmd;
 pub mod reproduce;
 pub mod run_cmd;
