@@ -23,7 +23,11 @@ fn blocks<const D: usize>(per_block: [usize; 3], dx: f64) -> Vec<BodySetup<D>> {
             for k in 0..if D == 3 { per_block[2] } else { 1 } {
                 for j in 0..per_block[1] {
                     for i in 0..per_block[0] {
-                        let x = if b == 0 { -((i as f64) + 0.5) * dx } else { (i as f64 + 0.5) * dx };
+                        let x = if b == 0 {
+                            -((i as f64) + 0.5) * dx
+                        } else {
+                            (i as f64 + 0.5) * dx
+                        };
                         let p = [x, (j as f64 + 0.5) * dx, (k as f64 + 0.5) * dx];
                         positions.push(Vector::<D>::from_fn(|a, _| p[a]));
                     }
@@ -53,10 +57,14 @@ fn measure<const D: usize>(label: &str, per_block: [usize; 3], steps: u64) -> Ap
     let mut solver = Solver::<CubicSpline, D>::new(settings, blocks::<D>(per_block, dx))
         .map_err(|e| crate::AppError::bad_input(e.to_string()))?;
     let n = solver.particles().len();
-    solver.step().map_err(|e| crate::AppError::SimulationFailed(e.to_string()))?;
+    solver
+        .step()
+        .map_err(|e| crate::AppError::SimulationFailed(e.to_string()))?;
     let t0 = Instant::now();
     for _ in 0..steps {
-        solver.step().map_err(|e| crate::AppError::SimulationFailed(e.to_string()))?;
+        solver
+            .step()
+            .map_err(|e| crate::AppError::SimulationFailed(e.to_string()))?;
     }
     let wall = t0.elapsed().as_secs_f64();
     println!(
