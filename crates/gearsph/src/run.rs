@@ -9,7 +9,7 @@ use crate::{AppError, AppResult};
 use serde_json::json;
 use sph::diagnostics::{body_stats, von_mises_field};
 use sph::interpolate::interpolate;
-use sph::{CubicSpline, Kernel, Solver, Vector, WendlandC2};
+use sph::{CubicSpline, Kernel, Simulation, Solver, Vector, WendlandC2};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -207,7 +207,7 @@ fn probe_columns(dim: usize) -> Vec<String> {
 }
 
 impl<const D: usize> Recorder<D> {
-    fn record_history<K: Kernel>(&mut self, solver: &Solver<K, D>, model: &Model<D>) {
+    fn record_history(&mut self, solver: &impl Simulation<D>, model: &Model<D>) {
         let stats = body_stats(solver);
         let forces = solver.contact_forces();
         let mut row = vec![solver.time()];
@@ -272,7 +272,7 @@ impl<const D: usize> Recorder<D> {
         }
     }
 
-    fn write_snapshot<K: Kernel>(&mut self, solver: &Solver<K, D>, dir: &Path) -> AppResult<()> {
+    fn write_snapshot(&mut self, solver: &impl Simulation<D>, dir: &Path) -> AppResult<()> {
         let p = solver.particles();
         let n = p.len();
         let points: Vec<[f64; 3]> = p.position.iter().map(pad3).collect();
@@ -345,12 +345,7 @@ impl<const D: usize> Recorder<D> {
         Ok(())
     }
 
-    fn record_profile<K: Kernel>(
-        &mut self,
-        solver: &Solver<K, D>,
-        gear: &GearModel,
-        requested: f64,
-    ) {
+    fn record_profile(&mut self, solver: &impl Simulation<D>, gear: &GearModel, requested: f64) {
         let points: Vec<Vector<D>> = gear
             .driven_flank
             .iter()

@@ -1,9 +1,9 @@
 //! Whole-model and per-body quantities: stress extremes, energies, momentum, centre-of-mass velocity.
 
 use crate::equations::constitutive::{invariants, von_mises};
-use crate::kernel::Kernel;
 use crate::math::{Real, Vector};
-use crate::solver::Solver;
+use crate::neighbours::CellGrid;
+use crate::solver::Simulation;
 
 /// Quantities of one body (2D: per metre of thickness).
 #[derive(Clone, Debug, PartialEq)]
@@ -34,7 +34,7 @@ impl<const D: usize> BodyStats<D> {
 }
 
 /// Per-body statistics of the current state.
-pub fn body_stats<K: Kernel, const D: usize>(solver: &Solver<K, D>) -> Vec<BodyStats<D>> {
+pub fn body_stats<const D: usize>(solver: &impl Simulation<D>) -> Vec<BodyStats<D>> {
     let p = solver.particles();
     let mut out: Vec<BodyStats<D>> = (0..solver.bodies().len())
         .map(|_| BodyStats {
@@ -68,9 +68,59 @@ pub fn body_stats<K: Kernel, const D: usize>(solver: &Solver<K, D>) -> Vec<BodyS
 }
 
 /// von Mises stress of every particle, Pa.
-pub fn von_mises_field<K: Kernel, const D: usize>(solver: &Solver<K, D>) -> Vec<Real> {
+pub fn von_mises_field<const D: usize>(solver: &impl Simulation<D>) -> Vec<Real> {
     let p = solver.particles();
     (0..p.len())
         .map(|i| von_mises(&p.stress[i], p.stress_zz[i]))
         .collect()
+}
+
+/// Width of the contact zone on `body`: the largest distance between two of its particles that felt a force
+/// from another body in the last step, plus one spacing (each particle stands for a cell of side dx); 0 when
+/// the body is not in contact. In 2D this is the contact width of the paper's line contact.
+pub fn contact_width<const D: usize>(
+    solver: &impl Simulation<D>,
+    body: u16,
+    spacing: Real,
+) -> Real {
+    let p = solver.particles();
+    let touching: Vec<Vector<D>> = solver
+        .in_contact()
+        .iter()
+        .enumerate()
+        .filter(|&(i, &c)| c && p.body[i] == body)
+        .map(|(i, _)| p.position[i])
+        .collect();
+    if touching.is_empty() {
+        return 0.0;
+    }
+    let mut widest: Real = 0.0;
+    for a in &touching {
+        for b in &touching {
+            widest = widest.max((a - b).norm());
+        }
+    }
+    widest + spacing
+}
+
+/// The smallest distance between particles of different bodies, looked for up to `search_radius` (returned when
+/// no pair is closer). Touching bodies sampled on lattices have one spacing; a much smaller value means the bodies
+/// interpenetrate.
+pub fn min_interbody_distance<const D: usize>(
+    solver: &impl Simulation<D>,
+    search_radius: Real,
+) -> Real {
+    let p = solver.particles();
+    let grid = CellGrid::new(&p.position, search_radius);
+    (0..p.len())
+        .map(|i| {
+            let mut best = search_radius;
+            grid.for_each_within(&p.position, p.position[i], search_radius, |j| {
+                if p.body[j] != p.body[i] {
+                    best = best.min((p.position[j] - p.position[i]).norm());
+                }
+            });
+            best
+        })
+        .fold(search_radius, Real::min)
 }

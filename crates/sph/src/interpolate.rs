@@ -5,7 +5,7 @@ use crate::equations::constitutive::von_mises;
 use crate::kernel::Kernel;
 use crate::math::{Matrix, Real, Vector};
 use crate::neighbours::CellGrid;
-use crate::solver::Solver;
+use crate::solver::Simulation;
 
 /// Fields interpolated at a point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -27,14 +27,14 @@ pub const MIN_SHEPARD_SUM: Real = 0.1;
 
 /// Interpolates at each point from the particles of `body` (all bodies when `None`); `None` for points that lie
 /// outside the particles (Shepard sum below [`MIN_SHEPARD_SUM`]).
-pub fn interpolate<K: Kernel, const D: usize>(
-    solver: &Solver<K, D>,
+pub fn interpolate<S: Simulation<D>, const D: usize>(
+    solver: &S,
     points: &[Vector<D>],
     body: Option<u16>,
 ) -> Vec<Option<Sample<D>>> {
     let p = solver.particles();
     let h = solver.radii().h;
-    let support = K::SUPPORT * h;
+    let support = S::Kernel::SUPPORT * h;
     let grid = CellGrid::new(&p.position, support);
     points
         .iter()
@@ -47,7 +47,7 @@ pub fn interpolate<K: Kernel, const D: usize>(
                 if body.is_some_and(|b| p.body[j] != b) {
                     return;
                 }
-                let w = p.volume(j) * K::w::<D>((x - p.position[j]).norm(), h);
+                let w = p.volume(j) * S::Kernel::w::<D>((x - p.position[j]).norm(), h);
                 wsum += w;
                 stress += p.stress[j] * w;
                 szz += p.stress_zz[j] * w;

@@ -23,4 +23,4 @@ pub use error::SphError;
 pub use kernel::{CubicSpline, Kernel, WendlandC2};
 pub use material::{ElasticMaterial, StressState};
 pub use math::{Matrix, Real, Vector};
-pub use solver::{BodySetup, Solver, SolverSettings};
+pub use solver::{BodySetup, Simulation, Solver, SolverSettings};

@@ -117,21 +117,21 @@ pub struct BodyInfo {
 
 /// The SPH elastic-solid solver for dimension `D` and kernel `K`.
 pub struct Solver<K: Kernel, const D: usize> {
-    settings: SolverSettings,
-    radii: KernelRadii,
-    bodies: Vec<BodyInfo>,
-    sound_speed: Vec<Real>,
-    particles: Particles<D>,
-    neighbours: NeighbourList,
-    list_positions: Vec<Vector<D>>,
-    kin: Vec<Kinematics<D>>,
-    acc: Vec<Acceleration<D>>,
-    art: Vec<Matrix<D>>,
-    clock: TimeStepControl,
-    time: Real,
-    step: u64,
-    rebuilds: u64,
-    kernel: PhantomData<K>,
+    pub(crate) settings: SolverSettings,
+    pub(crate) radii: KernelRadii,
+    pub(crate) bodies: Vec<BodyInfo>,
+    pub(crate) sound_speed: Vec<Real>,
+    pub(crate) particles: Particles<D>,
+    pub(crate) neighbours: NeighbourList,
+    pub(crate) list_positions: Vec<Vector<D>>,
+    pub(crate) kin: Vec<Kinematics<D>>,
+    pub(crate) acc: Vec<Acceleration<D>>,
+    pub(crate) art: Vec<Matrix<D>>,
+    pub(crate) clock: TimeStepControl,
+    pub(crate) time: Real,
+    pub(crate) step: u64,
+    pub(crate) rebuilds: u64,
+    pub(crate) kernel: PhantomData<K>,
 }
 
 impl<K: Kernel, const D: usize> Solver<K, D> {
@@ -699,6 +699,65 @@ fn surface_depth<const D: usize>(
                 .fold(cap, Real::min)
         })
         .collect()
+}
+
+/// What the application reads from a running simulation, whatever its formulation: the state, the step, and
+/// the contact forces. Diagnostics, interpolation and outputs work on any implementation.
+pub trait Simulation<const D: usize> {
+    /// The smoothing kernel.
+    type Kernel: Kernel;
+    /// The particles; `stress` is the Cauchy stress.
+    fn particles(&self) -> &Particles<D>;
+    /// The bodies.
+    fn bodies(&self) -> &[BodyInfo];
+    /// Kernel radii (h is used for interpolation).
+    fn radii(&self) -> &KernelRadii;
+    /// Simulated time, s.
+    fn time(&self) -> Real;
+    /// Steps taken.
+    fn step_count(&self) -> u64;
+    /// Advances one step; returns its size.
+    fn step(&mut self) -> Result<Real, SphError>;
+    /// Contact force on each body, N (N/m in 2D).
+    fn contact_forces(&self) -> Vec<Vector<D>>;
+    /// The time step without particle motion, s.
+    fn nominal_dt(&self) -> Real;
+    /// Which particles felt a force from another body in the last step.
+    fn in_contact(&self) -> Vec<bool>;
+}
+
+impl<K: Kernel, const D: usize> Simulation<D> for Solver<K, D> {
+    type Kernel = K;
+    fn particles(&self) -> &Particles<D> {
+        Solver::particles(self)
+    }
+    fn bodies(&self) -> &[BodyInfo] {
+        Solver::bodies(self)
+    }
+    fn radii(&self) -> &KernelRadii {
+        Solver::radii(self)
+    }
+    fn time(&self) -> Real {
+        Solver::time(self)
+    }
+    fn step_count(&self) -> u64 {
+        Solver::step_count(self)
+    }
+    fn step(&mut self) -> Result<Real, SphError> {
+        Solver::step(self)
+    }
+    fn contact_forces(&self) -> Vec<Vector<D>> {
+        Solver::contact_forces(self)
+    }
+    fn nominal_dt(&self) -> Real {
+        Solver::nominal_dt(self)
+    }
+    fn in_contact(&self) -> Vec<bool> {
+        self.acc
+            .iter()
+            .map(|a| a.contact != Vector::<D>::zeros())
+            .collect()
+    }
 }
 
 fn check_settings<const D: usize>(s: &SolverSettings) -> Result<(), SphError> {
