@@ -4,6 +4,7 @@
 #![warn(missing_docs)]
 
 pub mod case;
+pub mod checkpoint;
 pub mod cli;
 pub mod commands;
 pub mod error;

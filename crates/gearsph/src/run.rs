@@ -28,6 +28,19 @@ pub struct RunOptions {
     pub command_line: String,
 }
 
+impl RunOptions {
+    /// Options for a quiet run into `out_dir` (no progress bar, no figures, no overwrite).
+    pub fn new(out_dir: impl Into<PathBuf>) -> Self {
+        RunOptions {
+            out_dir: out_dir.into(),
+            force: false,
+            progress: false,
+            figures: false,
+            command_line: String::new(),
+        }
+    }
+}
+
 /// The state of a 2D run at one time, kept for figures.
 #[derive(Debug, Clone)]
 pub struct FieldFrame {

@@ -7,6 +7,7 @@
 //! [`diagnostics`] and [`interpolate`].
 #![warn(missing_docs)]
 
+pub mod checkpoint;
 pub mod diagnostics;
 pub mod equations;
 pub mod error;
@@ -18,6 +19,7 @@ pub mod neighbours;
 pub mod particles;
 pub mod solver;
 pub mod timestep;
+pub mod total_lagrangian;
 
 pub use error::SphError;
 pub use kernel::{CubicSpline, Kernel, WendlandC2};

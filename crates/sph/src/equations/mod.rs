@@ -8,6 +8,7 @@ pub mod constitutive;
 pub mod kinematics;
 pub mod momentum;
 pub mod pair;
+pub mod penalty;
 pub mod viscosity;
 
 use crate::math::{Matrix, Real, Vector};

@@ -1,0 +1,1 @@
+//! Checkpoints of a run (placeholder until written).

@@ -1,0 +1,1 @@
+//! Checkpoints of the solver state (placeholder until written).

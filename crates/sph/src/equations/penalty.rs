@@ -1,0 +1,1 @@
+//! Penalty contact between bodies (placeholder until written).

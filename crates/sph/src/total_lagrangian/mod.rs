@@ -1,0 +1,1 @@
+//! Total-Lagrangian SPH for elastic solids (placeholder until written).
