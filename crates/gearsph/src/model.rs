@@ -109,7 +109,13 @@ pub fn build<const D: usize>(case: &Case) -> AppResult<Model<D>> {
     let mut bodies = Vec::new();
     let mut gear_model = None;
     if let Some(gp) = &case.gear_pair {
-        let (driver, driven, gm) = gear_bodies::<D>(case, gp)?;
+        let (mut driver, driven, gm) = gear_bodies::<D>(case, gp)?;
+        let rb1 = gm.pair.driver().base_radius();
+        let touch = touching_rotation(&driver, &driven, &settings, gm.placement.driver.centre, rb1)?;
+        // The placement's own gap is in the outline; at the particle level the flanks are put exactly in touch
+        // and then opened by the case's gap along the line of action.
+        let turn = touch - gm.placement.driver_spin * gp.initial_gap / rb1;
+        rotate_body(&mut driver, gm.placement.driver.centre, turn, gm.driver_omega);
         bodies.push(driver);
         bodies.push(driven);
         gear_model = Some(gm);
@@ -347,4 +353,93 @@ fn simple_body<const D: usize>(
         fixed,
         surface: Vec::new(),
     })
+}
+
+/// Turns a body rigidly by `angle` (counter-clockwise, about the z axis through `centre`) and gives it the
+/// velocity `omega x (x - centre)`.
+fn rotate_body<const D: usize>(body: &mut BodySetup<D>, centre: [f64; 2], angle: f64, omega: f64) {
+    let (s, c) = angle.sin_cos();
+    for (x, v) in body.positions.iter_mut().zip(body.velocities.iter_mut()) {
+        let (dx, dy) = (x[0] - centre[0], x[1] - centre[1]);
+        x[0] = centre[0] + c * dx - s * dy;
+        x[1] = centre[1] + s * dx + c * dy;
+        v[0] = -omega * (x[1] - centre[1]);
+        v[1] = omega * (x[0] - centre[0]);
+    }
+}
+
+/// The rotation of the driver (counter-clockwise, about its centre) at which its particles exactly touch the
+/// driven gear's by the solver's own contact criterion (surface gap equal to the contact radius for the closest
+/// pair, none below it).
+///
+/// Lattice-sampled flanks are rough at the scale of dx, so the outline's touching position leaves the particle
+/// surfaces overlapping or apart by a fraction of dx; this puts them in touch, so that contact begins when the
+/// case's initial gap has closed.
+fn touching_rotation<const D: usize>(
+    driver: &BodySetup<D>,
+    driven: &BodySetup<D>,
+    settings: &SolverSettings,
+    centre: [f64; 2],
+    base_radius: f64,
+) -> AppResult<f64> {
+    use sph::equations::pair::surface_gap;
+    let solver = sph::Solver::<sph::CubicSpline, D>::new(settings.clone(), vec![driver.clone(), driven.clone()])
+        .map_err(|e| AppError::bad_input(e.to_string()))?;
+    let p = solver.particles();
+    let radii = solver.radii();
+    let dx = settings.spacing;
+    let support = 2.0 * radii.h;
+    let near = 4.0 * dx + support;
+    // Candidate pairs: particles of the two gears within reach of each other around the contact.
+    let grid = sph::neighbours::CellGrid::new(&p.position, near);
+    let mut pairs = Vec::new();
+    for i in (0..p.len()).filter(|&i| p.body[i] == 0) {
+        grid.for_each_within(&p.position, p.position[i], near, |j| {
+            if p.body[j] == 1 {
+                pairs.push((i, j));
+            }
+        });
+    }
+    if pairs.is_empty() {
+        return Err(AppError::bad_input(
+            "gear_pair: the placed gears are more than a few spacings apart; cannot put the flanks in touch",
+        ));
+    }
+    let turned = |v: &Vector<D>, angle: f64, about: bool| {
+        let (s, c) = angle.sin_cos();
+        let (ox, oy) = if about { (centre[0], centre[1]) } else { (0.0, 0.0) };
+        let mut out = *v;
+        out[0] = ox + c * (v[0] - ox) - s * (v[1] - oy);
+        out[1] = oy + s * (v[0] - ox) + c * (v[1] - oy);
+        out
+    };
+    // Smallest margin (surface gap minus the contact radius) over pairs within the kernel support.
+    let margin = |angle: f64| -> f64 {
+        pairs
+            .iter()
+            .filter_map(|&(i, j)| {
+                let xi = turned(&p.position[i], angle, true);
+                let x_ij = xi - p.position[j];
+                (x_ij.norm() < support).then(|| {
+                    let ni = turned(&p.normal[i], angle, false);
+                    surface_gap(&x_ij, &ni, &p.normal[j], p.depth[i], p.depth[j]) - radii.contact_cutoff
+                })
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (mut open, mut closed) = (-3.0 * dx / base_radius, 3.0 * dx / base_radius);
+    if margin(open) <= 0.0 || margin(closed) > 0.0 {
+        return Err(AppError::bad_input(
+            "gear_pair: could not find the driver rotation at which the particle flanks touch",
+        ));
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (open + closed);
+        if margin(mid) > 0.0 {
+            open = mid;
+        } else {
+            closed = mid;
+        }
+    }
+    Ok(open)
 }

@@ -1,1 +1,568 @@
-//! Total-Lagrangian SPH for elastic solids (placeholder until written).
+//! Total-Lagrangian (TL) SPH for elastic solids: every quantity is computed on the reference (initial)
+//! configuration, whose neighbourhoods never change, so the tensile instability of updated-Lagrangian SPH cannot
+//! arise (Belytschko et al. 2000; Ganzenmueller 2015), and the stress follows from the deformation gradient by a
+//! hyperelastic law, objective by construction.
+//!
+//! The scheme, per step (kick-drift-kick leapfrog, as [`crate::solver`]):
+//! 1. `v += dt/2 a`; `x += dt v` (fixed particles keep zero velocity and their positions),
+//! 2. deformation: `F_i = [sum_j V0_j (x_j - x_i) (x) g_ij] B0_i` ([`deformation`], [`reference`]),
+//!    St Venant-Kirchhoff `S = lambda tr(E) I + 2 mu E`, `P = F S`; the particles keep the Cauchy stress
+//!    `sigma = P F^T / J` and `rho = rho0 / J`,
+//! 3. forces: `m_i a_i = sum_j V0_i V0_j (P_i B0_i^T + P_j B0_j^T) g_ij` + hourglass control + artificial
+//!    viscosity ([`forces`]) + penalty contact with other bodies ([`crate::equations::penalty`]); `v += dt/2 a`.
+//!
+//! Kick-drift-kick is velocity Verlet: second order, time reversible and symplectic, so with a conservative
+//! force (stress and contact without damping) the energy oscillates about its initial value instead of drifting;
+//! one force evaluation per step. Time step: `min(cfl h / (c_p + |v|max), cfl sqrt(h / |a|max))`
+//! ([`TimeStepControl`]) and, with more than one body, the contact step
+//! [`PenaltySettings::stable_time_step`].
+//!
+//! The TL solver has no interaction between bodies besides the penalty contact.
+
+pub mod deformation;
+pub mod forces;
+pub mod reference;
+
+use crate::equations::momentum::Acceleration;
+use crate::equations::pair::KernelRadii;
+use crate::equations::penalty::{penalty_accelerations, PenaltySettings};
+use crate::equations::FieldsView;
+use crate::error::{FailureSite, SphError};
+use crate::kernel::Kernel;
+use crate::math::{Matrix, Real, Vector};
+use crate::neighbours::NeighbourList;
+use crate::particles::Particles;
+use crate::solver::{BodyInfo, BodySetup, Simulation, Solver, SolverSettings};
+use crate::timestep::TimeStepControl;
+use deformation::{deformation_gradient_of, st_venant_kirchhoff, svk_energy_density};
+use forces::{internal_accelerations, TlForceInputs, TlForceSettings};
+use rayon::prelude::*;
+use reference::{reference_corrections, ReferencePairs};
+use std::marker::PhantomData;
+
+/// Default hourglass coefficient alpha (see [`forces`]): strong enough to keep the zero-energy modes of the
+/// colliding rubber rings out of the stress field, small enough to change the bending period of the oscillating
+/// plate by less than 1% (docs/total-lagrangian.md).
+pub const DEFAULT_HOURGLASS: Real = 1.0;
+
+/// Settings of the total-Lagrangian formulation besides [`SolverSettings`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TlSettings {
+    /// Hourglass coefficient alpha of [`forces::hourglass_force`] (0: off). Default [`DEFAULT_HOURGLASS`].
+    pub hourglass: Real,
+    /// Penalty contact between bodies.
+    pub contact: PenaltySettings,
+}
+
+impl Default for TlSettings {
+    fn default() -> Self {
+        TlSettings {
+            hourglass: DEFAULT_HOURGLASS,
+            contact: PenaltySettings::default(),
+        }
+    }
+}
+
+/// The total-Lagrangian SPH solver for dimension `D` and kernel `K`.
+///
+/// Of [`SolverSettings`] it uses the spacing, smoothing ratio, Courant number, stress state, artificial
+/// viscosity and neighbour skin (of the contact search); `correction` is always on (the reference gradient is
+/// corrected), and the Jaumann rate, artificial stress and kernel-radius contact belong to the
+/// updated-Lagrangian [`Solver`] only.
+pub struct TotalLagrangianSolver<K: Kernel, const D: usize> {
+    settings: SolverSettings,
+    tl: TlSettings,
+    radii: KernelRadii,
+    bodies: Vec<BodyInfo>,
+    sound_speed: Vec<Real>,
+    youngs_modulus: Vec<Real>,
+    particles: Particles<D>,
+    reference: Vec<Vector<D>>,
+    volume0: Vec<Real>,
+    pairs: ReferencePairs<D>,
+    correction: Vec<Matrix<D>>,
+    deformation: Vec<Matrix<D>>,
+    pk1_corrected: Vec<Matrix<D>>,
+    internal: Vec<Vector<D>>,
+    contact: Vec<Vector<D>>,
+    contact_list: NeighbourList,
+    list_positions: Vec<Vector<D>>,
+    clock: TimeStepControl,
+    contact_dt: Real,
+    time: Real,
+    step: u64,
+    rebuilds: u64,
+    kernel: PhantomData<K>,
+}
+
+impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
+    /// Sets up a solver from the same settings and bodies as [`Solver::new`] (which validates them, builds the
+    /// bodies and orders the particles by cell), plus the TL settings. The initial positions are the reference
+    /// configuration.
+    pub fn new(
+        settings: SolverSettings,
+        bodies: Vec<BodySetup<D>>,
+        tl: TlSettings,
+    ) -> Result<Self, SphError> {
+        check_tl_settings(&tl)?;
+        let Solver {
+            settings,
+            radii,
+            bodies,
+            sound_speed,
+            particles,
+            clock,
+            ..
+        } = Solver::<K, D>::new(settings, bodies)?;
+        let n = particles.len();
+        let reference = particles.position.clone();
+        let volume0: Vec<Real> = (0..n).map(|i| particles.volume(i)).collect();
+        let pairs = ReferencePairs::build::<K>(&reference, &particles.body, radii.h);
+        let correction = reference_corrections(&reference, &volume0, &pairs);
+        let contact = tl.contact.with_modulus_of(
+            bodies
+                .iter()
+                .map(|b| b.material.density * b.sound_speed * b.sound_speed),
+        );
+        let tl = TlSettings { contact, ..tl };
+        let contact_dt = if bodies.len() > 1 {
+            let min_mass = particles.mass.iter().cloned().fold(Real::INFINITY, Real::min);
+            contact.stable_time_step::<D>(settings.spacing, min_mass, settings.cfl)
+        } else {
+            Real::INFINITY
+        };
+        let youngs_modulus = bodies.iter().map(|b| b.material.youngs_modulus).collect();
+        let mut solver = TotalLagrangianSolver {
+            settings,
+            tl,
+            radii,
+            bodies,
+            sound_speed,
+            youngs_modulus,
+            particles,
+            reference,
+            volume0,
+            pairs,
+            correction,
+            deformation: vec![Matrix::<D>::identity(); n],
+            pk1_corrected: vec![Matrix::<D>::zeros(); n],
+            internal: vec![Vector::<D>::zeros(); n],
+            contact: vec![Vector::<D>::zeros(); n],
+            contact_list: NeighbourList::default(),
+            list_positions: Vec::new(),
+            clock,
+            contact_dt,
+            time: 0.0,
+            step: 0,
+            rebuilds: 0,
+            kernel: PhantomData,
+        };
+        solver.refresh();
+        Ok(solver)
+    }
+
+    /// Advances one time step; returns the step size taken.
+    pub fn step(&mut self) -> Result<Real, SphError> {
+        let dt = self.next_dt();
+        if dt.is_nan() || dt < self.clock.floor() {
+            return Err(SphError::TimeStepCollapsed {
+                dt,
+                floor: self.clock.floor(),
+                step: self.step,
+                time: self.time,
+            });
+        }
+        self.kick(0.5 * dt);
+        self.drift(dt)?;
+        if self.needs_rebuild() {
+            self.rebuild_contact_list();
+        }
+        self.stage_deformation();
+        self.stage_accelerations();
+        self.kick(0.5 * dt);
+        self.time += dt;
+        self.step += 1;
+        self.check_finite()?;
+        Ok(dt)
+    }
+
+    /// Places every particle (fixed ones too) at `motion(X)` of its reference position `X`, keeps the
+    /// velocities, and recomputes the deformation, stresses and accelerations: a prescribed deformation, to check
+    /// the kinematics and the constitutive law in isolation.
+    pub fn prescribe_positions(&mut self, motion: impl Fn(&Vector<D>) -> Vector<D> + Sync) {
+        self.particles
+            .position
+            .par_iter_mut()
+            .zip(self.reference.par_iter())
+            .for_each(|(x, x0)| *x = motion(x0));
+        self.refresh();
+    }
+
+    /// Mutable access to the particles, for setting initial velocities in tests; positions must be changed
+    /// through [`TotalLagrangianSolver::prescribe_positions`]. Call [`TotalLagrangianSolver::refresh`] after.
+    pub fn particles_mut(&mut self) -> &mut Particles<D> {
+        &mut self.particles
+    }
+
+    /// Recomputes the contact list, the deformation and the accelerations from the current state.
+    pub fn refresh(&mut self) {
+        self.rebuild_contact_list();
+        self.stage_deformation();
+        self.stage_accelerations();
+    }
+
+    /// The time step the next call to [`TotalLagrangianSolver::step`] will take: the CFL and acceleration
+    /// criteria of [`TimeStepControl`] and, with more than one body, the contact step.
+    pub fn next_dt(&self) -> Real {
+        let c_max = self.sound_speed.iter().cloned().fold(0.0, Real::max);
+        let (v_max, a_max) = (0..self.particles.len())
+            .into_par_iter()
+            .filter(|&i| !self.particles.fixed[i])
+            .map(|i| {
+                (
+                    self.particles.velocity[i].norm(),
+                    (self.internal[i] + self.contact[i]).norm(),
+                )
+            })
+            .reduce(|| (0.0, 0.0), |x, y| (x.0.max(y.0), x.1.max(y.1)));
+        self.clock.dt(c_max, v_max, a_max).min(self.contact_dt)
+    }
+
+    fn kick(&mut self, dt: Real) {
+        let (internal, contact) = (&self.internal, &self.contact);
+        let p = &mut self.particles;
+        p.velocity
+            .par_iter_mut()
+            .zip(p.fixed.par_iter())
+            .enumerate()
+            .for_each(|(i, (v, &fixed))| {
+                if !fixed {
+                    *v += (internal[i] + contact[i]) * dt;
+                }
+            });
+    }
+
+    fn drift(&mut self, dt: Real) -> Result<(), SphError> {
+        let h = self.radii.h;
+        let p = &mut self.particles;
+        let too_far = p
+            .position
+            .par_iter_mut()
+            .zip(p.velocity.par_iter_mut())
+            .zip(p.fixed.par_iter())
+            .enumerate()
+            .filter_map(|(i, ((x, v), &fixed))| {
+                if fixed {
+                    *v = Vector::<D>::zeros();
+                    return None;
+                }
+                *x += *v * dt;
+                let d = v.norm() * dt;
+                (d > h).then_some((i, d))
+            })
+            .min_by_key(|&(i, _)| i);
+        if let Some((i, d)) = too_far {
+            return Err(SphError::MovedTooFar {
+                displacement: d,
+                h,
+                site: self.site(i),
+            });
+        }
+        Ok(())
+    }
+
+    fn has_contact(&self) -> bool {
+        self.bodies.len() > 1
+    }
+
+    fn skin(&self) -> Real {
+        self.settings.neighbour_skin * self.settings.spacing
+    }
+
+    fn needs_rebuild(&self) -> bool {
+        if !self.has_contact() {
+            return false;
+        }
+        let lim = (0.5 * self.skin()).powi(2);
+        self.particles
+            .position
+            .par_iter()
+            .zip(self.list_positions.par_iter())
+            .any(|(x, x0)| (x - x0).norm_squared() > lim)
+    }
+
+    /// The contact search: every pair closer than the contact distance plus the skin, at the current positions.
+    fn rebuild_contact_list(&mut self) {
+        if !self.has_contact() {
+            return;
+        }
+        let radius = self.tl.contact.contact_distance(self.settings.spacing) + self.skin();
+        self.contact_list = NeighbourList::build(&self.particles.position, radius);
+        self.list_positions = self.particles.position.clone();
+        self.rebuilds += 1;
+    }
+
+    fn stage_deformation(&mut self) {
+        let bodies = &self.bodies;
+        let (pairs, correction, volume0) = (&self.pairs, &self.correction, &self.volume0);
+        let p = &mut self.particles;
+        let position = &p.position;
+        let body = &p.body;
+        self.deformation
+            .par_iter_mut()
+            .zip(self.pk1_corrected.par_iter_mut())
+            .zip(p.stress.par_iter_mut())
+            .zip(p.stress_zz.par_iter_mut())
+            .zip(p.density.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, ((((f, pb), sigma), szz), rho))| {
+                let b = &bodies[body[i] as usize];
+                *f = deformation_gradient_of(i, position, volume0, pairs, &correction[i]);
+                let s = st_venant_kirchhoff(f, &b.hooke);
+                *pb = s.pk1 * correction[i].transpose();
+                *sigma = s.cauchy;
+                *szz = s.cauchy_zz;
+                *rho = b.material.density / s.jacobian;
+            });
+    }
+
+    fn stage_accelerations(&mut self) {
+        let p = &self.particles;
+        let inputs = TlForceInputs {
+            reference: &self.reference,
+            position: &p.position,
+            velocity: &p.velocity,
+            mass: &p.mass,
+            density: &p.density,
+            volume0: &self.volume0,
+            deformation: &self.deformation,
+            pk1_corrected: &self.pk1_corrected,
+            body: &p.body,
+            youngs_modulus: &self.youngs_modulus,
+            sound_speed: &self.sound_speed,
+        };
+        let settings = TlForceSettings {
+            h: self.radii.h,
+            hourglass: self.tl.hourglass,
+            viscosity: self.settings.viscosity,
+        };
+        internal_accelerations::<K, D>(&inputs, &self.pairs, &settings, &mut self.internal);
+        if self.has_contact() {
+            let fields = FieldsView {
+                position: &p.position,
+                velocity: &p.velocity,
+                mass: &p.mass,
+                density: &p.density,
+                stress: &p.stress,
+                body: &p.body,
+                depth: &p.depth,
+                normal: &p.normal,
+            };
+            penalty_accelerations::<K, D>(
+                &fields,
+                &self.contact_list,
+                &self.tl.contact,
+                self.settings.spacing,
+                &mut self.contact,
+            );
+        }
+    }
+
+    fn check_finite(&self) -> Result<(), SphError> {
+        let p = &self.particles;
+        let finite = |v: &[Real]| v.iter().all(|c| c.is_finite());
+        let bad = (0..p.len()).into_par_iter().find_first(|&i| {
+            !(finite(p.position[i].as_slice())
+                && finite(p.velocity[i].as_slice())
+                && finite(p.stress[i].as_slice())
+                && p.density[i].is_finite()
+                && p.density[i] > 0.0)
+        });
+        let Some(i) = bad else {
+            return Ok(());
+        };
+        let field = if !finite(p.position[i].as_slice()) {
+            "position"
+        } else if !finite(p.velocity[i].as_slice()) {
+            "velocity"
+        } else if !finite(p.stress[i].as_slice()) {
+            "stress"
+        } else {
+            "density (det F <= 0: the particle's neighbourhood is inverted)"
+        };
+        Err(SphError::NonFinite {
+            field,
+            site: self.site(i),
+        })
+    }
+
+    fn site(&self, i: usize) -> FailureSite {
+        let p = &self.particles;
+        let mut position = [0.0; 3];
+        for (k, c) in p.position[i].iter().take(3).enumerate() {
+            position[k] = *c;
+        }
+        FailureSite {
+            step: self.step,
+            time: self.time,
+            particle: p.original_index[i] as usize,
+            body: p.body[i] as usize,
+            position,
+        }
+    }
+
+    /// The particles (read-only); `stress` is the Cauchy stress, `density` is `rho0 / det F`.
+    pub fn particles(&self) -> &Particles<D> {
+        &self.particles
+    }
+
+    /// Reference positions X (the initial positions, in the particles' order), m.
+    pub fn reference_positions(&self) -> &[Vector<D>] {
+        &self.reference
+    }
+
+    /// Reference volumes V0, m^D.
+    pub fn reference_volumes(&self) -> &[Real] {
+        &self.volume0
+    }
+
+    /// Deformation gradient of each particle from the last step.
+    pub fn deformation_gradients(&self) -> &[Matrix<D>] {
+        &self.deformation
+    }
+
+    /// The reference pairs (fixed neighbourhoods).
+    pub fn reference_pairs(&self) -> &ReferencePairs<D> {
+        &self.pairs
+    }
+
+    /// Acceleration of each particle from the last step: total, and the part from other bodies (contact).
+    pub fn accelerations(&self) -> Vec<Acceleration<D>> {
+        self.internal
+            .iter()
+            .zip(&self.contact)
+            .map(|(a, c)| Acceleration {
+                total: a + c,
+                contact: *c,
+            })
+            .collect()
+    }
+
+    /// St Venant-Kirchhoff strain energy of each body, `sum_i V0_i w(F_i)`, J (J/m in 2D): the energy the
+    /// scheme conserves, with the kinetic energy, when viscosity, damping and hourglass control are off.
+    pub fn strain_energy(&self) -> Vec<Real> {
+        let mut e = vec![0.0; self.bodies.len()];
+        for (i, f) in self.deformation.iter().enumerate() {
+            let b = self.particles.body[i] as usize;
+            e[b] += self.volume0[i] * svk_energy_density(f, &self.bodies[b].hooke);
+        }
+        e
+    }
+
+    /// The bodies.
+    pub fn bodies(&self) -> &[BodyInfo] {
+        &self.bodies
+    }
+
+    /// The solver settings.
+    pub fn settings(&self) -> &SolverSettings {
+        &self.settings
+    }
+
+    /// The TL settings, with the contact modulus filled in.
+    pub fn tl_settings(&self) -> &TlSettings {
+        &self.tl
+    }
+
+    /// Smoothing lengths.
+    pub fn radii(&self) -> &KernelRadii {
+        &self.radii
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> Real {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+
+    /// How often the contact search ran.
+    pub fn contact_list_rebuilds(&self) -> u64 {
+        self.rebuilds
+    }
+
+    /// Contact force on each body (sum of m_i times the contact acceleration), N (N/m in 2D).
+    pub fn contact_forces(&self) -> Vec<Vector<D>> {
+        let mut f = vec![Vector::<D>::zeros(); self.bodies.len()];
+        for (i, c) in self.contact.iter().enumerate() {
+            f[self.particles.body[i] as usize] += c * self.particles.mass[i];
+        }
+        f
+    }
+
+    /// A time-step estimate without particle motion: `min(cfl h / c_max, contact step)`, s.
+    pub fn nominal_dt(&self) -> Real {
+        let c_max = self.sound_speed.iter().cloned().fold(0.0, Real::max);
+        self.clock.dt(c_max, 0.0, 0.0).min(self.contact_dt)
+    }
+}
+
+impl<K: Kernel, const D: usize> Simulation<D> for TotalLagrangianSolver<K, D> {
+    type Kernel = K;
+    fn particles(&self) -> &Particles<D> {
+        TotalLagrangianSolver::particles(self)
+    }
+    fn bodies(&self) -> &[BodyInfo] {
+        TotalLagrangianSolver::bodies(self)
+    }
+    fn radii(&self) -> &KernelRadii {
+        TotalLagrangianSolver::radii(self)
+    }
+    fn time(&self) -> Real {
+        TotalLagrangianSolver::time(self)
+    }
+    fn step_count(&self) -> u64 {
+        TotalLagrangianSolver::step_count(self)
+    }
+    fn step(&mut self) -> Result<Real, SphError> {
+        TotalLagrangianSolver::step(self)
+    }
+    fn contact_forces(&self) -> Vec<Vector<D>> {
+        TotalLagrangianSolver::contact_forces(self)
+    }
+    fn nominal_dt(&self) -> Real {
+        TotalLagrangianSolver::nominal_dt(self)
+    }
+    fn in_contact(&self) -> Vec<bool> {
+        self.contact
+            .iter()
+            .map(|c| *c != Vector::<D>::zeros())
+            .collect()
+    }
+}
+
+fn check_tl_settings(tl: &TlSettings) -> Result<(), SphError> {
+    let c = &tl.contact;
+    let ok = tl.hourglass >= 0.0
+        && tl.hourglass.is_finite()
+        && c.stiffness_scale >= 0.0
+        && c.stiffness_scale.is_finite()
+        && c.damping >= 0.0
+        && c.damping.is_finite()
+        && c.distance > 0.0
+        && c.distance.is_finite()
+        && c.modulus >= 0.0
+        && c.modulus.is_finite();
+    if ok {
+        Ok(())
+    } else {
+        Err(SphError::InvalidSetup(format!(
+            "total-Lagrangian settings: hourglass {}, contact stiffness scale {}, damping {}, distance {} dx and \
+             modulus {} Pa must be finite and non-negative (the distance positive)",
+            tl.hourglass, c.stiffness_scale, c.damping, c.distance, c.modulus
+        )))
+    }
+}

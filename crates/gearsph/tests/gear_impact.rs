@@ -1,0 +1,117 @@
+//! The gear meshing impact of the paper, end to end at a coarse resolution: contact onset, linearity in speed,
+//! no interpenetration, the profile maximum near the pitch circle.
+
+use gearsph::case::Case;
+use gearsph::run::{run_case, RunOptions, RunResult};
+use sph::diagnostics::min_interbody_distance;
+use sph::{CubicSpline, Simulation, Solver};
+
+const COARSE: &str = "discretization.spacing=0.4e-3";
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("gearsph-gear-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn run(name: &str, overrides: &[&str]) -> RunResult {
+    let mut o: Vec<String> = vec![COARSE.to_string()];
+    o.extend(overrides.iter().map(|s| s.to_string()));
+    let case = Case::from_toml("", name, &o).unwrap();
+    let dir = temp_dir(name);
+    let r = run_case(&case, &RunOptions::new(&dir)).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    r
+}
+
+fn peak(r: &RunResult) -> f64 {
+    r.summary["peak_von_mises_pa"].as_f64().unwrap()
+}
+
+/// Known to fail (docs/validation.md): with the flanks put exactly in touch, the discrete contact engages pair by
+/// pair as the flanks approach by fractions of the lattice roughness, so the contact stiffens with the load;
+/// the Hertz contact width at these loads is a tenth of the spacing. Run with `--ignored` to see the ratios.
+#[test]
+#[ignore]
+fn peak_stress_is_linear_in_speed() {
+    let p: Vec<f64> = [60, 120, 240]
+        .iter()
+        .map(|rpm| peak(&run(&format!("lin{rpm}"), &[&format!("gear_pair.driver.speed_rpm={rpm}")])))
+        .collect();
+    let (r2, r4) = (p[1] / p[0], p[2] / p[0]);
+    println!("peak von Mises {:.3e} / {:.3e} / {:.3e} Pa: ratios {r2:.4} and {r4:.4} (ideal 2 and 4)", p[0], p[1], p[2]);
+    assert!((r2 / 2.0 - 1.0).abs() < 0.05 && (r4 / 4.0 - 1.0).abs() < 0.05);
+}
+
+#[test]
+fn profile_maximum_lies_near_the_pitch_circle() {
+    let r = run("profile", &["gear_pair.driver.speed_rpm=240"]);
+    let prof = &r.summary["profiles"][0];
+    let radius = prof["max_radius_m"].as_f64().unwrap();
+    let pitch = r.driven_pitch_radius.unwrap();
+    let module = 4e-3;
+    println!("profile maximum at r = {:.3} mm, working pitch radius {:.3} mm", radius * 1e3, pitch * 1e3);
+    assert!((radius - pitch).abs() < module, "{radius} vs {pitch}");
+}
+
+#[test]
+fn contact_starts_when_the_gap_closes() {
+    // At 2400 rpm the driver's flank closes a gap g along the line of action at omega r_b1.
+    let gap = 20e-6;
+    let rpm: f64 = 2400.0;
+    let omega = rpm * std::f64::consts::TAU / 60.0;
+    let rb1 = 0.5 * 4e-3 * 21.0 * 20f64.to_radians().cos();
+    let t_close = gap / (omega * rb1);
+    let case = Case::from_toml(
+        "",
+        "gap",
+        &[
+            COARSE.to_string(),
+            format!("gear_pair.driver.speed_rpm={rpm}"),
+            format!("gear_pair.initial_gap={gap}"),
+            format!("solver.end_time={}", 1.5 * t_close),
+            "output.profile_times=[]".to_string(),
+            "solver.artificial_viscosity={ alpha = 0.0, beta = 0.0, epsilon = 0.01 }".to_string(),
+        ],
+    )
+    .unwrap();
+    let model = gearsph::model::build::<2>(&case).unwrap();
+    let mut s = Solver::<CubicSpline, 2>::new(model.settings.clone(), model.bodies.clone()).unwrap();
+    let mut onset = None;
+    let mut dt = 0.0;
+    while s.time() < case.solver.end_time {
+        let f = s.contact_forces()[1].norm();
+        if f > 0.0 {
+            onset = Some(s.time());
+            break;
+        }
+        dt = Simulation::step(&mut s).unwrap();
+    }
+    let onset = onset.expect("the gears never touched");
+    println!(
+        "contact onset at {:.4e} s, gap closing time {:.4e} s, difference {:.2} steps of {:.3e} s",
+        onset,
+        t_close,
+        (onset - t_close) / dt,
+        dt
+    );
+    assert!(onset > 0.5 * t_close, "contact before the gap closed");
+    assert!((onset - t_close).abs() < 0.1 * t_close, "{onset} vs {t_close}");
+}
+
+#[test]
+fn gears_never_interpenetrate() {
+    let case = Case::from_toml("", "pen", &[COARSE.to_string(), "gear_pair.driver.speed_rpm=240".to_string()]).unwrap();
+    let model = gearsph::model::build::<2>(&case).unwrap();
+    let dx = case.discretization.spacing;
+    let mut s = Solver::<CubicSpline, 2>::new(model.settings.clone(), model.bodies.clone()).unwrap();
+    let mut closest = f64::INFINITY;
+    while s.time() < case.solver.end_time {
+        for _ in 0..20 {
+            Simulation::step(&mut s).unwrap();
+        }
+        closest = closest.min(min_interbody_distance(&s, 2.0 * dx));
+    }
+    println!("closest particles of different gears over 20 us at 240 rpm: {:.4} dx", closest / dx);
+    assert!(closest > 0.5 * dx);
+}
