@@ -16,6 +16,8 @@ pub struct Cli {
 pub enum Command {
     /// Run a case (default: the paper at 60 rpm) and write its outputs.
     Run(crate::commands::run_cmd::RunArgs),
+    /// Continue an interrupted run from the checkpoint.bin in its output directory.
+    Resume(crate::commands::resume::ResumeArgs),
     /// Run the paper's study (60, 120, 240 rpm) and write the paper's figures and a report.
     Reproduce(crate::commands::reproduce::ReproduceArgs),
     /// Validate a case and print the model and the run's cost without running it.
@@ -70,6 +72,7 @@ fn dispatch(cli: Cli) -> crate::AppResult<()> {
     use crate::commands::{reproduce, run_cmd};
     match cli.command {
         Command::Run(a) => run_cmd::run_command(&a),
+        Command::Resume(a) => crate::commands::resume::resume_command(&a),
         Command::Reproduce(a) => reproduce::reproduce_command(&a),
         Command::Check(a) => run_cmd::check_command(&a),
         Command::Cases => run_cmd::cases_command(),

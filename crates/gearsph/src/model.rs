@@ -111,11 +111,17 @@ pub fn build<const D: usize>(case: &Case) -> AppResult<Model<D>> {
     if let Some(gp) = &case.gear_pair {
         let (mut driver, driven, gm) = gear_bodies::<D>(case, gp)?;
         let rb1 = gm.pair.driver().base_radius();
-        let touch = touching_rotation(&driver, &driven, &settings, gm.placement.driver.centre, rb1)?;
+        let touch =
+            touching_rotation(&driver, &driven, &settings, gm.placement.driver.centre, rb1)?;
         // The placement's own gap is in the outline; at the particle level the flanks are put exactly in touch
         // and then opened by the case's gap along the line of action.
         let turn = touch - gm.placement.driver_spin * gp.initial_gap / rb1;
-        rotate_body(&mut driver, gm.placement.driver.centre, turn, gm.driver_omega);
+        rotate_body(
+            &mut driver,
+            gm.placement.driver.centre,
+            turn,
+            gm.driver_omega,
+        );
         bodies.push(driver);
         bodies.push(driven);
         gear_model = Some(gm);
@@ -383,8 +389,11 @@ fn touching_rotation<const D: usize>(
     base_radius: f64,
 ) -> AppResult<f64> {
     use sph::equations::pair::surface_gap;
-    let solver = sph::Solver::<sph::CubicSpline, D>::new(settings.clone(), vec![driver.clone(), driven.clone()])
-        .map_err(|e| AppError::bad_input(e.to_string()))?;
+    let solver = sph::Solver::<sph::CubicSpline, D>::new(
+        settings.clone(),
+        vec![driver.clone(), driven.clone()],
+    )
+    .map_err(|e| AppError::bad_input(e.to_string()))?;
     let p = solver.particles();
     let radii = solver.radii();
     let dx = settings.spacing;
@@ -407,7 +416,11 @@ fn touching_rotation<const D: usize>(
     }
     let turned = |v: &Vector<D>, angle: f64, about: bool| {
         let (s, c) = angle.sin_cos();
-        let (ox, oy) = if about { (centre[0], centre[1]) } else { (0.0, 0.0) };
+        let (ox, oy) = if about {
+            (centre[0], centre[1])
+        } else {
+            (0.0, 0.0)
+        };
         let mut out = *v;
         out[0] = ox + c * (v[0] - ox) - s * (v[1] - oy);
         out[1] = oy + s * (v[0] - ox) + c * (v[1] - oy);
@@ -422,7 +435,8 @@ fn touching_rotation<const D: usize>(
                 let x_ij = xi - p.position[j];
                 (x_ij.norm() < support).then(|| {
                     let ni = turned(&p.normal[i], angle, false);
-                    surface_gap(&x_ij, &ni, &p.normal[j], p.depth[i], p.depth[j]) - radii.contact_cutoff
+                    surface_gap(&x_ij, &ni, &p.normal[j], p.depth[i], p.depth[j])
+                        - radii.contact_cutoff
                 })
             })
             .fold(f64::INFINITY, f64::min)

@@ -2,16 +2,44 @@
 //! the summary and the figures (DESIGN.md, "Outputs").
 
 use crate::case::{Case, Dimension, KernelChoice};
+use crate::checkpoint::{self as ckpt, Provenance, Segment};
 use crate::model::{self, GearModel, Model};
 use crate::output::{prepare_dir, write_atomic, Table};
 use crate::vtk::{write_pvd, write_vtu, Field, FieldData};
 use crate::{AppError, AppResult};
 use serde_json::json;
-use sph::diagnostics::{body_stats, von_mises_field};
+use sph::diagnostics::{body_stats, contact_width, min_interbody_distance, von_mises_field};
 use sph::interpolate::interpolate;
-use sph::{CubicSpline, Kernel, Simulation, Solver, Vector, WendlandC2};
+use sph::neighbours::CellGrid;
+use sph::{CubicSpline, Kernel, Simulation, Solver, SphError, Vector, WendlandC2};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
+
+/// Particles of different bodies closer than this many spacings mean that the bodies interpenetrate: the run
+/// stops as failed. Touching bodies sampled on lattices are one spacing apart.
+pub const INTERPENETRATION_SPACINGS: f64 = 0.5;
+
+/// Distance up to which `min_body_distance_m` of history.csv is looked for, in spacings (the value written
+/// when no pair of particles of different bodies is closer).
+pub const BODY_DISTANCE_SEARCH_SPACINGS: f64 = 2.0;
+
+/// Particle-steps above which `gearsph check` (and `gearsph run`) warn that a run will be long.
+pub const LONG_RUN_PARTICLE_STEPS: f64 = 1e10;
+
+/// Throughput assumed for the wall-time estimate of a long run, particle-steps per second.
+pub const ASSUMED_PARTICLE_STEPS_PER_SECOND: f64 = 1e6;
+
+/// Steps between the in-memory copies of the solver state from which the last good state is recomputed when
+/// a step fails (at most this many steps are recomputed, and only after a failure).
+const LAST_GOOD_EVERY_STEPS: u64 = 100;
+
+/// Slack of the output-time comparisons, s: an output is due at the first step at or after its time.
+const TIME_SLACK: f64 = 1e-15;
+
+/// Name of the checkpoint file in the output directory.
+pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
 
 /// How to run a case.
 #[derive(Debug, Clone)]
@@ -39,6 +67,44 @@ impl RunOptions {
             command_line: String::new(),
         }
     }
+}
+
+/// How a run is steered beyond [`RunOptions`]: checkpoints, stopping, and faults injected on purpose.
+#[derive(Debug, Clone, Default)]
+pub struct RunControl {
+    /// Write `checkpoint.bin` (atomically, replacing the previous one) every this much simulated time, s.
+    /// `None`: only when the run is interrupted. A resumed run keeps the interval of the run it continues.
+    pub checkpoint_interval: Option<f64>,
+    /// When set (by the Ctrl-C handler), the run stops at the next step boundary as interrupted: it writes
+    /// its outputs and a checkpoint and returns [`AppError::Interrupted`].
+    pub stop: Option<Arc<AtomicBool>>,
+    /// Stop as interrupted at the first step boundary at or after this simulated time, s.
+    pub stop_at_time: Option<f64>,
+    /// A fault to inject, to exercise the failure path (tests).
+    pub fault: Option<Fault>,
+}
+
+/// A fault injected into a run through [`sph::Solver::particles_mut`], to exercise the failure path.
+/// `particle` is the index in the model's order (as failure messages give it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Fault {
+    /// Sets sigma_xx of `particle` to NaN just before step `step + 1` is taken (after `step` steps).
+    NanStress {
+        /// Steps taken before the fault.
+        step: u64,
+        /// Particle index in the model's order.
+        particle: usize,
+    },
+    /// Moves `particle` by `by` (m; padded to 3 components) at the step boundary after `step` steps, before
+    /// the outputs of that boundary are recorded.
+    Displace {
+        /// Steps taken before the fault.
+        step: u64,
+        /// Particle index in the model's order.
+        particle: usize,
+        /// Displacement, m.
+        by: [f64; 3],
+    },
 }
 
 /// The state of a 2D run at one time, kept for figures.
@@ -82,13 +148,49 @@ pub struct RunResult {
     pub spacing: f64,
 }
 
-/// Runs a case: dimension and kernel are chosen here, once.
+/// Runs a case.
 pub fn run_case(case: &Case, opts: &RunOptions) -> AppResult<RunResult> {
+    run_case_with(case, opts, &RunControl::default())
+}
+
+/// Runs a case with checkpoints, stopping and faults as `control` says.
+pub fn run_case_with(case: &Case, opts: &RunOptions, control: &RunControl) -> AppResult<RunResult> {
+    dispatch(case, opts, control, None)
+}
+
+/// Continues the run in `opts.out_dir` from `checkpoint` (the bytes of its `checkpoint.bin`), `case` being
+/// the case of its `case.toml`. The outputs are those of the uninterrupted run, bit for bit. `opts.force` is
+/// not needed: the directory is the run's own. Refuses, with [`AppError::BadInput`], a checkpoint of another
+/// program version or another case. `control.checkpoint_interval` is ignored: the run keeps its own.
+pub fn resume_case(
+    case: &Case,
+    checkpoint: &[u8],
+    opts: &RunOptions,
+    control: &RunControl,
+) -> AppResult<RunResult> {
+    dispatch(case, opts, control, Some(checkpoint))
+}
+
+/// Dimension and kernel are chosen here, once.
+fn dispatch(
+    case: &Case,
+    opts: &RunOptions,
+    control: &RunControl,
+    checkpoint: Option<&[u8]>,
+) -> AppResult<RunResult> {
     match (case.domain.dimension, case.discretization.kernel) {
-        (Dimension::Two, KernelChoice::CubicSpline) => run_model::<CubicSpline, 2>(case, opts),
-        (Dimension::Two, KernelChoice::WendlandC2) => run_model::<WendlandC2, 2>(case, opts),
-        (Dimension::Three, KernelChoice::CubicSpline) => run_model::<CubicSpline, 3>(case, opts),
-        (Dimension::Three, KernelChoice::WendlandC2) => run_model::<WendlandC2, 3>(case, opts),
+        (Dimension::Two, KernelChoice::CubicSpline) => {
+            run_model::<CubicSpline, 2>(case, opts, control, checkpoint)
+        }
+        (Dimension::Two, KernelChoice::WendlandC2) => {
+            run_model::<WendlandC2, 2>(case, opts, control, checkpoint)
+        }
+        (Dimension::Three, KernelChoice::CubicSpline) => {
+            run_model::<CubicSpline, 3>(case, opts, control, checkpoint)
+        }
+        (Dimension::Three, KernelChoice::WendlandC2) => {
+            run_model::<WendlandC2, 3>(case, opts, control, checkpoint)
+        }
     }
 }
 
@@ -157,16 +259,64 @@ fn describe<K: Kernel, const D: usize>(case: &Case) -> AppResult<String> {
         steps,
         steps * n as f64
     ));
+    if let Some(w) = long_run_warning(steps * n as f64) {
+        s.push_str(&format!("warning: {w}\n"));
+    }
     Ok(s)
 }
 
-struct Recorder<const D: usize> {
-    history: Table,
-    probes: Table,
-    pvd: Vec<(f64, String)>,
-    frames: Vec<FieldFrame>,
-    profiles: Vec<Profile>,
-    peak: (f64, f64, Vector<D>),
+/// The warning for a run of `particle_steps` particle-steps if it is long (above [`LONG_RUN_PARTICLE_STEPS`]),
+/// with a wall-time estimate at [`ASSUMED_PARTICLE_STEPS_PER_SECOND`].
+pub fn long_run_warning(particle_steps: f64) -> Option<String> {
+    if particle_steps <= LONG_RUN_PARTICLE_STEPS {
+        return None;
+    }
+    let seconds = particle_steps / ASSUMED_PARTICLE_STEPS_PER_SECOND;
+    Some(format!(
+        "a long run: {particle_steps:.3e} particle-steps, about {} at {ASSUMED_PARTICLE_STEPS_PER_SECOND:.0e} \
+         particle-steps/s (`gearsph bench` measures this machine); a coarser discretization.spacing or a shorter \
+         solver.end_time costs less, and --checkpoint-interval lets the run be resumed",
+        human_duration(seconds)
+    ))
+}
+
+/// A duration for people: `42 s`, `12.5 min`, `3.4 h`, `2.1 days`.
+fn human_duration(seconds: f64) -> String {
+    if seconds < 120.0 {
+        format!("{seconds:.0} s")
+    } else if seconds < 7200.0 {
+        format!("{:.1} min", seconds / 60.0)
+    } else if seconds < 172_800.0 {
+        format!("{:.1} h", seconds / 3600.0)
+    } else {
+        format!("{:.1} days", seconds / 86_400.0)
+    }
+}
+
+/// What a run has recorded so far (saved in checkpoints).
+#[derive(Debug, Clone)]
+pub(crate) struct Recorder<const D: usize> {
+    pub(crate) history: Table,
+    pub(crate) probes: Table,
+    pub(crate) pvd: Vec<(f64, String)>,
+    pub(crate) frames: Vec<FieldFrame>,
+    pub(crate) profiles: Vec<Profile>,
+    /// Peak von Mises stress: value (Pa), time (s), position (m).
+    pub(crate) peak: (f64, f64, Vector<D>),
+}
+
+/// Everything of a run besides the solver that determines its later outputs (saved in checkpoints).
+#[derive(Debug, Clone)]
+pub(crate) struct RunState<const D: usize> {
+    pub(crate) rec: Recorder<D>,
+    pub(crate) next_history: f64,
+    pub(crate) next_snapshot: f64,
+    /// Index of the next profile time in the sorted `output.profile_times`.
+    pub(crate) next_profile: usize,
+    pub(crate) next_checkpoint: f64,
+    pub(crate) checkpoint_interval: Option<f64>,
+    pub(crate) figures: bool,
+    pub(crate) provenance: Provenance,
 }
 
 fn history_columns(names: &[String], dim: usize) -> Vec<String> {
@@ -197,6 +347,10 @@ fn history_columns(names: &[String], dim: usize) -> Vec<String> {
             c.push(format!("{n}.vz_m_s"));
         }
     }
+    c.extend([
+        "min_body_distance_m".to_string(),
+        "contact_width_m".to_string(),
+    ]);
     c
 }
 
@@ -220,7 +374,15 @@ fn probe_columns(dim: usize) -> Vec<String> {
 }
 
 impl<const D: usize> Recorder<D> {
-    fn record_history(&mut self, solver: &impl Simulation<D>, model: &Model<D>) {
+    /// Appends a history row (and the probe rows); `distance` and `width` are its last two columns,
+    /// `min_body_distance_m` and `contact_width_m`.
+    fn record_history(
+        &mut self,
+        solver: &impl Simulation<D>,
+        model: &Model<D>,
+        distance: f64,
+        width: f64,
+    ) {
         let stats = body_stats(solver);
         let forces = solver.contact_forces();
         let mut row = vec![solver.time()];
@@ -252,6 +414,7 @@ impl<const D: usize> Recorder<D> {
             let v = b.com_velocity();
             row.extend(v.iter().copied());
         }
+        row.extend([distance, width]);
         for b in &stats {
             if b.max_von_mises > self.peak.0 {
                 self.peak = (b.max_von_mises, solver.time(), b.max_von_mises_position);
@@ -410,68 +573,192 @@ fn pad3<const D: usize>(x: &Vector<D>) -> [f64; 3] {
     p
 }
 
-fn run_model<K: Kernel, const D: usize>(case: &Case, opts: &RunOptions) -> AppResult<RunResult> {
-    let started = Instant::now();
+/// How a run loop ended.
+enum Outcome {
+    /// The end time was reached.
+    Completed,
+    /// Stopped by the user (Ctrl-C) or by [`RunControl::stop_at_time`].
+    Interrupted,
+    /// The simulation failed.
+    Failed(Failure),
+}
+
+/// A failed run: what, where and when.
+struct Failure {
+    /// One sentence naming the failure, the particle and body, the step and the time.
+    message: String,
+    /// The same for summary.json.
+    details: serde_json::Value,
+    /// The solver's state is not usable (a step failed half-way): the last good state, after this many steps,
+    /// is recomputed from the last in-memory copy.
+    recompute_to: Option<u64>,
+}
+
+fn run_model<K: Kernel, const D: usize>(
+    case: &Case,
+    opts: &RunOptions,
+    control: &RunControl,
+    checkpoint: Option<&[u8]>,
+) -> AppResult<RunResult> {
+    let segment = Instant::now();
     let started_at = unix_seconds();
+    let threads = rayon::current_num_threads();
+    if let Some(iv) = control.checkpoint_interval {
+        if !(iv > 0.0 && iv.is_finite()) {
+            return Err(AppError::bad_input(format!(
+                "--checkpoint-interval {iv}: give a positive number of seconds of simulated time"
+            )));
+        }
+    }
     let (model, mut solver) = build_solver::<K, D>(case)?;
     let dir = &opts.out_dir;
-    prepare_dir(dir, opts.force)?;
-    let header = format!(
-        "gearsph {} resolved case; command: {}",
-        env!("CARGO_PKG_VERSION"),
-        opts.command_line.replace('\n', " ")
-    );
-    write_atomic(
-        &dir.join("case.toml"),
-        case.to_resolved_toml(&header).as_bytes(),
-    )?;
+    let fingerprint = ckpt::case_fingerprint(case);
     let names: Vec<String> = model.bodies.iter().map(|b| b.name.clone()).collect();
-    let mut rec = Recorder::<D> {
-        history: Table::new(history_columns(&names, D)),
-        probes: Table::new(probe_columns(D)),
-        pvd: Vec::new(),
-        frames: Vec::new(),
-        profiles: Vec::new(),
-        peak: (0.0, 0.0, Vector::<D>::zeros()),
-    };
     let out = &case.output;
     let end = case.solver.end_time;
+    let dx = case.discretization.spacing;
     let n = solver.particles().len();
-    let bar = progress_bar(opts.progress, end);
-    let mut next_history = 0.0;
-    let mut next_snapshot = 0.0;
     let mut profile_times: Vec<f64> = out.profile_times.clone();
     profile_times.sort_by(f64::total_cmp);
-    let mut next_profile = 0;
-    let mut failure = None;
-    // Each output is taken at the first step at or after its time; the dt is not shortened to hit it exactly.
-    loop {
-        let t = solver.time();
-        if t >= next_history - 1e-15 {
-            rec.record_history(&solver, &model);
-            next_history += out.history_interval;
-        }
-        if t >= next_snapshot - 1e-15 {
-            rec.write_snapshot(&solver, dir)?;
-            next_snapshot += out.snapshot_interval;
-        }
-        while next_profile < profile_times.len() && t >= profile_times[next_profile] - 1e-15 {
-            if let Some(g) = &model.gear {
-                rec.record_profile(&solver, g, profile_times[next_profile]);
+    let resumed = checkpoint.is_some();
+    let mut st = match checkpoint {
+        None => {
+            prepare_dir(dir, opts.force)?;
+            RunState::<D> {
+                rec: Recorder {
+                    history: Table::new(history_columns(&names, D)),
+                    probes: Table::new(probe_columns(D)),
+                    pvd: Vec::new(),
+                    frames: Vec::new(),
+                    profiles: Vec::new(),
+                    peak: (0.0, 0.0, Vector::<D>::zeros()),
+                },
+                next_history: 0.0,
+                next_snapshot: 0.0,
+                next_profile: 0,
+                next_checkpoint: control.checkpoint_interval.unwrap_or(f64::INFINITY),
+                checkpoint_interval: control.checkpoint_interval,
+                figures: opts.figures,
+                provenance: Provenance {
+                    command_line: opts.command_line.clone(),
+                    threads,
+                    started_unix_s: started_at,
+                    wall_time_s: 0.0,
+                    resumed: Vec::new(),
+                },
             }
-            next_profile += 1;
         }
+        Some(bytes) => {
+            let path = dir.join(CHECKPOINT_FILE);
+            let (mut state, saved) = ckpt::decode::<D>(bytes, &path, fingerprint, K::NAME)?;
+            solver
+                .restore(saved)
+                .map_err(|e| AppError::bad_input(format!("{}: {e}", path.display())))?;
+            state.provenance.resumed.push(Segment {
+                command_line: opts.command_line.clone(),
+                threads,
+                started_unix_s: started_at,
+                ended_unix_s: started_at,
+                from_time_s: solver.time(),
+                from_step: solver.step_count(),
+            });
+            state.figures &= opts.figures;
+            clean_for_resume(dir, state.rec.pvd.len())?;
+            state
+        }
+    };
+    if opts.progress && !resumed {
+        let estimate = (end / solver.nominal_dt()).ceil() * n as f64;
+        if let Some(w) = long_run_warning(estimate) {
+            eprintln!("warning: {w}");
+        }
+    }
+    write_case_toml(dir, case, &provenance_now(&st, &segment), None)?;
+    let bar = progress_bar(opts.progress, end);
+    let search = BODY_DISTANCE_SEARCH_SPACINGS * dx;
+    // On resuming, the outputs of the checkpoint's step boundary were recorded before it was written.
+    let mut skip_record = resumed;
+    let mut last_good = solver.checkpoint();
+    // Each output is taken at the first step at or after its time; the dt is not shortened to hit it exactly.
+    let outcome = loop {
+        let t = solver.time();
+        if let Some(Fault::Displace { step, particle, by }) = control.fault {
+            if solver.step_count() == step {
+                let i = storage_index(&solver, particle)?;
+                let x = &mut solver.particles_mut().position[i];
+                for (k, c) in x.iter_mut().enumerate() {
+                    *c += by[k];
+                }
+            }
+        }
+        if !skip_record {
+            if t >= st.next_history - TIME_SLACK {
+                let distance = if solver.bodies().len() > 1 {
+                    min_interbody_distance(&solver, search)
+                } else {
+                    search
+                };
+                let width = contact_width(&solver, 1, dx);
+                st.rec.record_history(&solver, &model, distance, width);
+                st.next_history += out.history_interval;
+                if distance < INTERPENETRATION_SPACINGS * dx {
+                    break Outcome::Failed(interpenetration(&solver, &names, dx, search));
+                }
+            }
+            if t >= st.next_snapshot - TIME_SLACK {
+                st.rec.write_snapshot(&solver, dir)?;
+                st.next_snapshot += out.snapshot_interval;
+                write_tables(&st.rec, &model, dir)?;
+            }
+            while st.next_profile < profile_times.len()
+                && t >= profile_times[st.next_profile] - TIME_SLACK
+            {
+                if let Some(g) = &model.gear {
+                    st.rec
+                        .record_profile(&solver, g, profile_times[st.next_profile]);
+                }
+                st.next_profile += 1;
+            }
+        }
+        skip_record = false;
         if t >= end * (1.0 - 1e-12) {
-            break;
+            break Outcome::Completed;
         }
+        if let Some(iv) = st.checkpoint_interval {
+            if t >= st.next_checkpoint - TIME_SLACK {
+                while st.next_checkpoint <= t + TIME_SLACK {
+                    st.next_checkpoint += iv;
+                }
+                write_checkpoint(&st, &segment, &solver, fingerprint, dir)?;
+                write_tables(&st.rec, &model, dir)?;
+            }
+        }
+        let stop = control
+            .stop
+            .as_ref()
+            .is_some_and(|f| f.load(Ordering::Relaxed))
+            || control.stop_at_time.is_some_and(|ts| t >= ts - TIME_SLACK);
+        if stop {
+            break Outcome::Interrupted;
+        }
+        if solver.step_count() % LAST_GOOD_EVERY_STEPS == 0 && solver.step_count() != last_good.step
+        {
+            last_good = solver.checkpoint();
+        }
+        if let Some(Fault::NanStress { step, particle }) = control.fault {
+            if solver.step_count() == step {
+                let i = storage_index(&solver, particle)?;
+                solver.particles_mut().stress[i][(0, 0)] = f64::NAN;
+            }
+        }
+        let good = (solver.step_count(), solver.time());
         if let Err(e) = solver.step() {
-            failure = Some(e);
-            break;
+            break Outcome::Failed(solver_failure(&e, good, &names));
         }
         if solver.step_count() % 20 == 0 {
             if let Some(b) = &bar {
                 b.set_position((solver.time() / end * 1000.0) as u64);
-                let rate = n as f64 * solver.step_count() as f64 / started.elapsed().as_secs_f64();
+                let rate = n as f64 * solver.step_count() as f64 / segment.elapsed().as_secs_f64();
                 b.set_message(format!(
                     "t = {:.2} us, {:.2e} particle-steps/s",
                     solver.time() * 1e6,
@@ -479,27 +766,64 @@ fn run_model<K: Kernel, const D: usize>(case: &Case, opts: &RunOptions) -> AppRe
                 ));
             }
         }
-    }
+    };
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let wall = started.elapsed().as_secs_f64();
-    write_atomic(&dir.join("history.csv"), rec.history.to_csv().as_bytes())?;
-    write_probes(&rec.probes, &model, dir)?;
-    for p in &rec.profiles {
+    let status = match &outcome {
+        Outcome::Completed => "completed",
+        Outcome::Interrupted => "interrupted",
+        Outcome::Failed(_) => "failed",
+    };
+    let mut failure_note = String::new();
+    match &outcome {
+        Outcome::Completed => {}
+        Outcome::Interrupted => write_checkpoint(&st, &segment, &solver, fingerprint, dir)?,
+        Outcome::Failed(f) => {
+            if let Some(good_step) = f.recompute_to {
+                if let Err(e) = recompute_last_good(&mut solver, last_good, good_step) {
+                    failure_note = format!("; the last good state could not be recomputed ({e})");
+                }
+            }
+        }
+    }
+    let snapshot_is_current = st
+        .rec
+        .pvd
+        .last()
+        .is_some_and(|(t, _)| t.to_bits() == solver.time().to_bits());
+    if !snapshot_is_current && failure_note.is_empty() && !matches!(outcome, Outcome::Completed) {
+        st.rec.write_snapshot(&solver, dir)?;
+    }
+    write_tables(&st.rec, &model, dir)?;
+    for p in &st.rec.profiles {
         write_atomic(
             &dir.join(profile_file_name(p.time)),
             p.table.to_csv().as_bytes(),
         )?;
     }
+    let provenance = provenance_now(&st, &segment);
     let steps = solver.step_count();
+    let wall = provenance.wall_time_s;
     let mut summary = json!({
         "program": "gearsph",
         "version": env!("CARGO_PKG_VERSION"),
-        "command_line": opts.command_line,
-        "threads": rayon::current_num_threads(),
-        "started_unix_s": started_at,
+        "command_line": provenance.command_line,
+        "threads": provenance.threads,
+        "started_unix_s": provenance.started_unix_s,
+        "started_utc": utc_string(provenance.started_unix_s),
         "ended_unix_s": unix_seconds(),
+        "ended_utc": utc_string(unix_seconds()),
+        "resumed": provenance.resumed.iter().map(|s| json!({
+            "command_line": s.command_line,
+            "threads": s.threads,
+            "started_unix_s": s.started_unix_s,
+            "started_utc": utc_string(s.started_unix_s),
+            "ended_unix_s": s.ended_unix_s,
+            "from_time_s": s.from_time_s,
+            "from_step": s.from_step,
+        })).collect::<Vec<_>>(),
+        "status": status,
         "title": case.title,
         "dimension": D,
         "kernel": K::NAME,
@@ -509,12 +833,17 @@ fn run_model<K: Kernel, const D: usize>(case: &Case, opts: &RunOptions) -> AppRe
         "simulated_time_s": solver.time(),
         "wall_time_s": wall,
         "particle_steps_per_second": n as f64 * steps as f64 / wall.max(1e-9),
-        "peak_von_mises_pa": rec.peak.0,
-        "peak_time_s": rec.peak.1,
-        "peak_position_m": pad3(&rec.peak.2),
+        "peak_von_mises_pa": st.rec.peak.0,
+        "peak_time_s": st.rec.peak.1,
+        "peak_position_m": pad3(&st.rec.peak.2),
         "bodies": model.bodies.iter().map(|b| json!({"name": b.name, "particles": b.positions.len(),
             "held": b.fixed.iter().filter(|&&f| f).count()})).collect::<Vec<_>>(),
-        "failed": failure.as_ref().map(|e| e.to_string()),
+        "snapshots": st.rec.pvd.len(),
+        "last_snapshot": st.rec.pvd.last().map(|e| e.1.clone()),
+        "interrupted": matches!(outcome, Outcome::Interrupted),
+        "checkpoint": dir.join(CHECKPOINT_FILE).is_file().then_some(CHECKPOINT_FILE),
+        "failed": match &outcome { Outcome::Failed(f) => Some(f.message.clone()), _ => None },
+        "failure": match &outcome { Outcome::Failed(f) => f.details.clone(), _ => serde_json::Value::Null },
     });
     let mut driven_pitch_radius = None;
     if let Some(g) = &model.gear {
@@ -530,7 +859,7 @@ fn run_model<K: Kernel, const D: usize>(case: &Case, opts: &RunOptions) -> AppRe
             "driver_angular_velocity_rad_s": g.driver_omega,
             "held_particles": g.held_particles,
         });
-        summary["profiles"] = rec
+        summary["profiles"] = st.rec
             .profiles
             .iter()
             .map(|p| {
@@ -545,26 +874,264 @@ fn run_model<K: Kernel, const D: usize>(case: &Case, opts: &RunOptions) -> AppRe
     }
     let text = serde_json::to_string_pretty(&summary).unwrap_or_default();
     write_atomic(&dir.join("summary.json"), text.as_bytes())?;
+    write_case_toml(dir, case, &provenance, Some(status))?;
+    let last_snapshot = st.rec.pvd.last().map(|e| e.1.clone());
+    let pvd_len = st.rec.pvd.len();
     let result = RunResult {
-        history: rec.history,
-        profiles: rec.profiles,
-        frames: rec.frames,
+        history: st.rec.history,
+        profiles: st.rec.profiles,
+        frames: st.rec.frames,
         summary,
         driven_pitch_radius,
         spacing: case.discretization.spacing,
     };
-    if opts.figures {
+    if st.figures && !matches!(outcome, Outcome::Interrupted) {
         crate::report::run_figures(&result, &dir.join("figures"))?;
     }
-    if let Some(e) = failure {
-        return Err(AppError::SimulationFailed(format!(
-            "{e}; history, probes and {} snapshots up to t = {:.4e} s are in {}",
-            rec.pvd.len(),
+    match outcome {
+        Outcome::Completed => Ok(result),
+        Outcome::Interrupted => {
+            if opts.progress {
+                eprintln!(
+                    "stopped at t = {:.6e} s (step {steps}); outputs so far and {CHECKPOINT_FILE} are in {}; \
+                     continue with: gearsph resume {}",
+                    solver.time(),
+                    dir.display(),
+                    dir.display()
+                );
+            }
+            Err(AppError::Interrupted)
+        }
+        Outcome::Failed(f) => Err(AppError::SimulationFailed(format!(
+            "{}{failure_note}; the last good state (step {}, t = {:.6e} s) is {} ({pvd_len} snapshots in \
+             snapshots.pvd), with history.csv, probes.csv and summary.json, in {}",
+            f.message,
+            steps,
             solver.time(),
+            last_snapshot.unwrap_or_else(|| "not written".into()),
             dir.display()
-        )));
+        ))),
     }
-    Ok(result)
+}
+
+/// The run's provenance as of now: wall time including this segment, the current segment's end time.
+fn provenance_now<const D: usize>(st: &RunState<D>, segment: &Instant) -> Provenance {
+    let mut p = st.provenance.clone();
+    p.wall_time_s += segment.elapsed().as_secs_f64();
+    if let Some(s) = p.resumed.last_mut() {
+        s.ended_unix_s = unix_seconds();
+    }
+    p
+}
+
+/// Writes `checkpoint.bin` atomically: the run state, its provenance as of now, and the solver's state.
+fn write_checkpoint<K: Kernel, const D: usize>(
+    st: &RunState<D>,
+    segment: &Instant,
+    solver: &Solver<K, D>,
+    fingerprint: u64,
+    dir: &Path,
+) -> AppResult<()> {
+    let bytes = ckpt::encode(
+        st,
+        &provenance_now(st, segment),
+        &solver.checkpoint(),
+        fingerprint,
+        K::NAME,
+    );
+    write_atomic(&dir.join(CHECKPOINT_FILE), &bytes)
+}
+
+/// Writes history.csv and probes.csv as recorded so far.
+fn write_tables<const D: usize>(rec: &Recorder<D>, model: &Model<D>, dir: &Path) -> AppResult<()> {
+    write_atomic(&dir.join("history.csv"), rec.history.to_csv().as_bytes())?;
+    write_probes(&rec.probes, model, dir)
+}
+
+/// Writes case.toml: the resolved case under a header with the program version, the command line, the
+/// thread count, the start time, every resume, and (at the end) the end time and status.
+fn write_case_toml(dir: &Path, case: &Case, p: &Provenance, status: Option<&str>) -> AppResult<()> {
+    let mut header = format!(
+        "gearsph {} resolved case\ncommand: {}\nthreads: {}\nstarted: {}",
+        env!("CARGO_PKG_VERSION"),
+        one_line(&p.command_line),
+        p.threads,
+        utc_string(p.started_unix_s)
+    );
+    for s in &p.resumed {
+        header.push_str(&format!(
+            "\nresumed: {} (threads: {}) at {}, from t = {:e} s (step {})",
+            one_line(&s.command_line),
+            s.threads,
+            utc_string(s.started_unix_s),
+            s.from_time_s,
+            s.from_step
+        ));
+    }
+    if let Some(status) = status {
+        header.push_str(&format!(
+            "\nended: {} ({status})",
+            utc_string(unix_seconds())
+        ));
+    }
+    write_atomic(
+        &dir.join("case.toml"),
+        case.to_resolved_toml(&header).as_bytes(),
+    )
+}
+
+fn one_line(s: &str) -> String {
+    s.replace(['\n', '\r'], " ")
+}
+
+/// Before resuming in `dir`: removes temporary files of writes that a killed process did not finish, and
+/// snapshots beyond the `pvd_len` listed at the checkpoint (written after it, or on stopping), which the
+/// resumed run writes again.
+fn clean_for_resume(dir: &Path, pvd_len: usize) -> AppResult<()> {
+    let snapshots = dir.join("snapshots");
+    std::fs::create_dir_all(&snapshots).map_err(|e| AppError::io(&snapshots, e))?;
+    for d in [dir, snapshots.as_path()] {
+        let entries = std::fs::read_dir(d).map_err(|e| AppError::io(d, e))?;
+        for entry in entries.flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            let stale_snapshot = d == snapshots.as_path()
+                && name
+                    .strip_prefix("snapshot_")
+                    .and_then(|s| s.strip_suffix(".vtu"))
+                    .and_then(|k| k.parse::<usize>().ok())
+                    .is_some_and(|k| k >= pvd_len);
+            if name.ends_with(".tmp") || stale_snapshot {
+                let path = entry.path();
+                std::fs::remove_file(&path).map_err(|e| AppError::io(&path, e))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The storage index of the particle with model index `particle`.
+fn storage_index<K: Kernel, const D: usize>(
+    solver: &Solver<K, D>,
+    particle: usize,
+) -> AppResult<usize> {
+    solver
+        .particles()
+        .original_index
+        .iter()
+        .position(|&k| k as usize == particle)
+        .ok_or_else(|| {
+            AppError::bad_input(format!(
+                "fault particle {particle}: the model has {} particles",
+                solver.particles().len()
+            ))
+        })
+}
+
+/// Puts the solver back into its state after `good_step` steps: restores the in-memory copy `last_good`
+/// (taken at most [`LAST_GOOD_EVERY_STEPS`] steps before) and takes the steps after it again. The solver is
+/// deterministic, so this is the state it had.
+fn recompute_last_good<K: Kernel, const D: usize>(
+    solver: &mut Solver<K, D>,
+    last_good: sph::checkpoint::SolverCheckpoint<D>,
+    good_step: u64,
+) -> Result<(), String> {
+    solver.restore(last_good).map_err(|e| e.to_string())?;
+    while solver.step_count() < good_step {
+        solver.step().map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// A failure reported by the solver; `good` is (steps, time) before the failing step.
+fn solver_failure(e: &SphError, good: (u64, f64), names: &[String]) -> Failure {
+    let body_name = |b: usize| names.get(b).cloned().unwrap_or_default();
+    let (kind, site) = match e {
+        SphError::NonFinite { site, .. } => ("non_finite", Some(site)),
+        SphError::MovedTooFar { site, .. } => ("moved_too_far", Some(site)),
+        SphError::TimeStepCollapsed { .. } => ("time_step_collapsed", None),
+        _ => ("solver_error", None),
+    };
+    let mut message = e.to_string();
+    let mut details = json!({
+        "kind": kind,
+        "message": e.to_string(),
+        "last_good_step": good.0,
+        "last_good_time_s": good.1,
+    });
+    if let Some(s) = site {
+        message.push_str(&format!(" (body {} is `{}`)", s.body, body_name(s.body)));
+        details["step"] = json!(s.step);
+        details["time_s"] = json!(s.time);
+        details["particle"] = json!(s.particle);
+        details["body"] = json!(s.body);
+        details["body_name"] = json!(body_name(s.body));
+        details["position_m"] = json!(s.position);
+    } else if let SphError::TimeStepCollapsed { step, time, .. } = e {
+        details["step"] = json!(step);
+        details["time_s"] = json!(time);
+    }
+    Failure {
+        message,
+        details,
+        recompute_to: Some(good.0),
+    }
+}
+
+/// The failure of bodies that interpenetrate: the closest pair of particles of different bodies.
+fn interpenetration<const D: usize>(
+    solver: &impl Simulation<D>,
+    names: &[String],
+    dx: f64,
+    search: f64,
+) -> Failure {
+    let p = solver.particles();
+    let grid = CellGrid::new(&p.position, search);
+    let mut best = (f64::INFINITY, 0, 0);
+    for i in 0..p.len() {
+        grid.for_each_within(&p.position, p.position[i], search, |j| {
+            let d = (p.position[j] - p.position[i]).norm();
+            if p.body[j] != p.body[i] && d < best.0 {
+                best = (d, i, j);
+            }
+        });
+    }
+    let (d, i, j) = best;
+    let (bi, bj) = (p.body[i] as usize, p.body[j] as usize);
+    let name = |b: usize| names.get(b).cloned().unwrap_or_default();
+    let x = pad3(&p.position[i]);
+    let message = format!(
+        "bodies `{}` and `{}` interpenetrate: particle {} of body {bi} at ({:.6e}, {:.6e}, {:.6e}) m and particle \
+         {} of body {bj} are {d:.3e} m apart, less than {INTERPENETRATION_SPACINGS} dx = {:.3e} m, at step {}, \
+         t = {:.6e} s",
+        name(bi),
+        name(bj),
+        p.original_index[i],
+        x[0],
+        x[1],
+        x[2],
+        p.original_index[j],
+        INTERPENETRATION_SPACINGS * dx,
+        solver.step_count(),
+        solver.time()
+    );
+    Failure {
+        details: json!({
+            "kind": "interpenetration",
+            "message": message,
+            "step": solver.step_count(),
+            "time_s": solver.time(),
+            "particle": p.original_index[i],
+            "body": bi,
+            "body_name": name(bi),
+            "position_m": x,
+            "other_particle": p.original_index[j],
+            "other_body": bj,
+            "other_body_name": name(bj),
+            "distance_m": d,
+        }),
+        message,
+        recompute_to: None,
+    }
 }
 
 fn write_probes<const D: usize>(probes: &Table, model: &Model<D>, dir: &Path) -> AppResult<()> {
@@ -590,6 +1157,29 @@ pub fn format_us(t: f64) -> String {
     let us = (t * 1e6 * 1000.0).round() / 1000.0;
     let s = format!("{us}");
     s.trim_end_matches(".0").to_string()
+}
+
+/// A unix time as `YYYY-MM-DDTHH:MM:SSZ` (UTC).
+pub fn utc_string(unix_s: f64) -> String {
+    let secs = unix_s.floor() as i64;
+    let days = secs.div_euclid(86_400);
+    let rem = secs.rem_euclid(86_400);
+    // Civil date from days since 1970-01-01 (H. Hinnant, "chrono-Compatible Low-Level Date Algorithms").
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
 }
 
 fn unix_seconds() -> f64 {

@@ -36,10 +36,18 @@ fn peak(r: &RunResult) -> f64 {
 fn peak_stress_is_linear_in_speed() {
     let p: Vec<f64> = [60, 120, 240]
         .iter()
-        .map(|rpm| peak(&run(&format!("lin{rpm}"), &[&format!("gear_pair.driver.speed_rpm={rpm}")])))
+        .map(|rpm| {
+            peak(&run(
+                &format!("lin{rpm}"),
+                &[&format!("gear_pair.driver.speed_rpm={rpm}")],
+            ))
+        })
         .collect();
     let (r2, r4) = (p[1] / p[0], p[2] / p[0]);
-    println!("peak von Mises {:.3e} / {:.3e} / {:.3e} Pa: ratios {r2:.4} and {r4:.4} (ideal 2 and 4)", p[0], p[1], p[2]);
+    println!(
+        "peak von Mises {:.3e} / {:.3e} / {:.3e} Pa: ratios {r2:.4} and {r4:.4} (ideal 2 and 4)",
+        p[0], p[1], p[2]
+    );
     assert!((r2 / 2.0 - 1.0).abs() < 0.05 && (r4 / 4.0 - 1.0).abs() < 0.05);
 }
 
@@ -50,7 +58,11 @@ fn profile_maximum_lies_near_the_pitch_circle() {
     let radius = prof["max_radius_m"].as_f64().unwrap();
     let pitch = r.driven_pitch_radius.unwrap();
     let module = 4e-3;
-    println!("profile maximum at r = {:.3} mm, working pitch radius {:.3} mm", radius * 1e3, pitch * 1e3);
+    println!(
+        "profile maximum at r = {:.3} mm, working pitch radius {:.3} mm",
+        radius * 1e3,
+        pitch * 1e3
+    );
     assert!((radius - pitch).abs() < module, "{radius} vs {pitch}");
 }
 
@@ -76,7 +88,8 @@ fn contact_starts_when_the_gap_closes() {
     )
     .unwrap();
     let model = gearsph::model::build::<2>(&case).unwrap();
-    let mut s = Solver::<CubicSpline, 2>::new(model.settings.clone(), model.bodies.clone()).unwrap();
+    let mut s =
+        Solver::<CubicSpline, 2>::new(model.settings.clone(), model.bodies.clone()).unwrap();
     let mut onset = None;
     let mut dt = 0.0;
     while s.time() < case.solver.end_time {
@@ -96,15 +109,27 @@ fn contact_starts_when_the_gap_closes() {
         dt
     );
     assert!(onset > 0.5 * t_close, "contact before the gap closed");
-    assert!((onset - t_close).abs() < 0.1 * t_close, "{onset} vs {t_close}");
+    assert!(
+        (onset - t_close).abs() < 0.1 * t_close,
+        "{onset} vs {t_close}"
+    );
 }
 
 #[test]
 fn gears_never_interpenetrate() {
-    let case = Case::from_toml("", "pen", &[COARSE.to_string(), "gear_pair.driver.speed_rpm=240".to_string()]).unwrap();
+    let case = Case::from_toml(
+        "",
+        "pen",
+        &[
+            COARSE.to_string(),
+            "gear_pair.driver.speed_rpm=240".to_string(),
+        ],
+    )
+    .unwrap();
     let model = gearsph::model::build::<2>(&case).unwrap();
     let dx = case.discretization.spacing;
-    let mut s = Solver::<CubicSpline, 2>::new(model.settings.clone(), model.bodies.clone()).unwrap();
+    let mut s =
+        Solver::<CubicSpline, 2>::new(model.settings.clone(), model.bodies.clone()).unwrap();
     let mut closest = f64::INFINITY;
     while s.time() < case.solver.end_time {
         for _ in 0..20 {
@@ -112,6 +137,9 @@ fn gears_never_interpenetrate() {
         }
         closest = closest.min(min_interbody_distance(&s, 2.0 * dx));
     }
-    println!("closest particles of different gears over 20 us at 240 rpm: {:.4} dx", closest / dx);
+    println!(
+        "closest particles of different gears over 20 us at 240 rpm: {:.4} dx",
+        closest / dx
+    );
     assert!(closest > 0.5 * dx);
 }

@@ -446,7 +446,8 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
             || !same_mass
         {
             return mismatch(
-                "the bodies, held particles, masses or particle order differ from the model's".into(),
+                "the bodies, held particles, masses or particle order differ from the model's"
+                    .into(),
             );
         }
         if ck.neighbour_radius.to_bits() != self.neighbours.radius().to_bits() {
@@ -708,7 +709,8 @@ mod tests {
         let body = |x0: f64, v: f64, name: &str| {
             let positions: Vec<Vector<2>> = (0..8)
                 .flat_map(|j| {
-                    (0..6).map(move |i| Vector::<2>::new(x0 + (i as f64 + 0.5) * dx, (j as f64) * dx))
+                    (0..6)
+                        .map(move |i| Vector::<2>::new(x0 + (i as f64 + 0.5) * dx, (j as f64) * dx))
                 })
                 .collect();
             let n = positions.len();

@@ -3,4 +3,5 @@
 pub mod bench;
 pub mod gear_cmd;
 pub mod reproduce;
+pub mod resume;
 pub mod run_cmd;

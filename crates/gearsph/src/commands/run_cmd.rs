@@ -1,9 +1,12 @@
 //! `gearsph run`, `gearsph check`, `gearsph cases`, `gearsph init`.
 
 use crate::case::{embedded, load_case, Case};
-use crate::run::{describe_case, run_case, RunOptions};
+use crate::error::EXIT_INTERRUPTED;
+use crate::run::{describe_case, run_case_with, RunControl, RunOptions};
 use crate::{AppError, AppResult};
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
 
 /// Arguments of `gearsph run`.
 #[derive(Debug, clap::Args)]
@@ -25,6 +28,20 @@ pub struct RunArgs {
     /// Do not render the PNG figures.
     #[arg(long)]
     pub no_figures: bool,
+    /// Write checkpoint.bin every this many seconds of simulated time, so that `gearsph resume` can continue
+    /// the run after a crash or a kill (Ctrl-C always writes one).
+    #[arg(long = "checkpoint-interval", value_name = "SECONDS", value_parser = parse_interval)]
+    pub checkpoint_interval: Option<f64>,
+}
+
+/// Parses a positive, finite number of seconds.
+fn parse_interval(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v > 0.0 && v.is_finite() => Ok(v),
+        _ => Err(format!(
+            "'{text}' is not a positive number of seconds (e.g. 1e-6)"
+        )),
+    }
 }
 
 /// Arguments of `gearsph check`.
@@ -63,6 +80,32 @@ pub fn set_threads(threads: Option<usize>) -> AppResult<()> {
     Ok(())
 }
 
+/// The process's Ctrl-C flag; the handler is installed on first use, once per process. The first Ctrl-C sets
+/// the flag, and a run stops at its next step boundary, writes its outputs and a checkpoint, and exits with
+/// code 130; a second Ctrl-C ends the process at once with code 130 (files are written atomically, so none is
+/// left half-written).
+pub fn interrupt_flag() -> Arc<AtomicBool> {
+    static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+    FLAG.get_or_init(|| {
+        let flag = Arc::new(AtomicBool::new(false));
+        let seen = flag.clone();
+        let installed = ctrlc::set_handler(move || {
+            if seen.swap(true, Ordering::SeqCst) {
+                std::process::exit(EXIT_INTERRUPTED);
+            }
+            eprintln!(
+                "\ninterrupted: stopping after this step to write the outputs and a checkpoint \
+                 (Ctrl-C again quits at once)"
+            );
+        });
+        if let Err(e) = installed {
+            log::warn!("Ctrl-C will not stop runs cleanly: {e}");
+        }
+        flag
+    })
+    .clone()
+}
+
 /// The process's command line, for provenance.
 pub fn command_line() -> String {
     std::env::args().collect::<Vec<_>>().join(" ")
@@ -80,7 +123,12 @@ pub fn run_command(a: &RunArgs) -> AppResult<()> {
         figures: !a.no_figures,
         command_line: command_line(),
     };
-    let r = run_case(&case, &opts)?;
+    let control = RunControl {
+        checkpoint_interval: a.checkpoint_interval,
+        stop: Some(interrupt_flag()),
+        ..RunControl::default()
+    };
+    let r = run_case_with(&case, &opts, &control)?;
     print_result_line(&out_dir, &r.summary);
     Ok(())
 }

@@ -30,12 +30,18 @@ use crate::math::{Real, Vector};
 use crate::neighbours::NeighbourList;
 use rayon::prelude::*;
 
+/// Default fraction of critical damping of a contact pair: 1. An undamped contact pair is an oscillator that the
+/// impact excites and nothing damps (measured on the equal-block impact: the contact force swings between 20% and
+/// 150% of its mean); critically damped, the dashpot's impedance per unit area, `sqrt(2) rho c_p`, is close to the
+/// material's own `rho c_p`, so the contact layer does not ring (docs/total-lagrangian.md).
+pub const DEFAULT_DAMPING: Real = 1.0;
+
 /// Settings of the penalty contact (see the module documentation for the law).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PenaltySettings {
     /// Stiffness scale `s`: the pair stiffness is `s M dx^(D-2)`. Default 1 (as stiff as the bulk).
     pub stiffness_scale: Real,
-    /// Fraction of critical damping `zeta` of a contact pair. Default 0 (conservative contact).
+    /// Fraction of critical damping `zeta` of a contact pair. Default [`DEFAULT_DAMPING`].
     pub damping: Real,
     /// Contact distance `d` in units of the particle spacing dx. Default 1 (the surfaces touch).
     pub distance: Real,
@@ -48,7 +54,7 @@ impl Default for PenaltySettings {
     fn default() -> Self {
         PenaltySettings {
             stiffness_scale: 1.0,
-            damping: 0.0,
+            damping: DEFAULT_DAMPING,
             distance: 1.0,
             modulus: 0.0,
         }
@@ -89,7 +95,12 @@ impl PenaltySettings {
 
     /// Time step of the contact: `dt_c = 2 cfl / omega_c`, the fraction `cfl` of the leapfrog stability limit
     /// of the stiffest contact oscillator, s (infinite without stiffness).
-    pub fn stable_time_step<const D: usize>(&self, spacing: Real, min_mass: Real, cfl: Real) -> Real {
+    pub fn stable_time_step<const D: usize>(
+        &self,
+        spacing: Real,
+        min_mass: Real,
+        cfl: Real,
+    ) -> Real {
         let omega = self.contact_frequency::<D>(spacing, min_mass);
         if omega > 0.0 {
             2.0 * cfl / omega
@@ -127,9 +138,41 @@ pub fn penalty_force<const D: usize>(
     e * magnitude.max(0.0)
 }
 
+/// Potential energy of the spring of a pair at distance `r`: `k (d - r)^2 / 2` for `r < d`, else 0, J (J/m in 2D).
+#[inline]
+pub fn penalty_energy(r: Real, stiffness: Real, distance: Real) -> Real {
+    if r < distance {
+        0.5 * stiffness * (distance - r).powi(2)
+    } else {
+        0.0
+    }
+}
+
+/// Potential energy stored in the contact springs, `sum over pairs i < j of different bodies k (d - r_ij)^2 / 2`,
+/// J (J/m in 2D): with the damping off, kinetic + strain + this energy is what the contact conserves.
+pub fn penalty_contact_energy<const D: usize>(
+    f: &FieldsView<'_, D>,
+    neighbours: &NeighbourList,
+    settings: &PenaltySettings,
+    spacing: Real,
+) -> Real {
+    let k = settings.pair_stiffness::<D>(spacing);
+    let d = settings.contact_distance(spacing);
+    (0..f.position.len())
+        .map(|i| {
+            neighbours
+                .of(i)
+                .iter()
+                .map(|&j| j as usize)
+                .filter(|&j| j > i && f.body[j] != f.body[i])
+                .map(|j| penalty_energy((f.position[i] - f.position[j]).norm(), k, d))
+                .sum::<Real>()
+        })
+        .sum()
+}
+
 /// Contact acceleration of particle `i`: `a_i = sum_j f_ij / m_i` over the particles `j` of other bodies in its
-/// neighbour list (see [`penalty_force`]). `settings.modulus` must have been filled in
-/// ([`PenaltySettings::with_modulus_of`]).
+/// neighbour list (see [`penalty_force`]), for pair stiffness `k`, contact distance `d` and damping `zeta`.
 #[inline]
 pub fn penalty_acceleration_of<const D: usize>(
     i: usize,
@@ -202,6 +245,10 @@ mod tests {
         // Antisymmetric.
         let g = penalty_force(&(-x), &v0, 1.0, 1.0, k, d, 0.0);
         assert!((f + g).norm() < 1e-12 * f.norm());
+        // The force is -dU/dr of the spring energy.
+        let e = |r: f64| penalty_energy(r, k, d);
+        let fd = -(e(0.9e-3 + 1e-9) - e(0.9e-3 - 1e-9)) / 2e-9;
+        assert!((fd - f[1]).abs() < 1e-6 * f[1]);
     }
 
     #[test]

@@ -25,7 +25,7 @@ pub mod reference;
 
 use crate::equations::momentum::Acceleration;
 use crate::equations::pair::KernelRadii;
-use crate::equations::penalty::{penalty_accelerations, PenaltySettings};
+use crate::equations::penalty::{penalty_accelerations, penalty_contact_energy, PenaltySettings};
 use crate::equations::FieldsView;
 use crate::error::{FailureSite, SphError};
 use crate::kernel::Kernel;
@@ -40,9 +40,11 @@ use rayon::prelude::*;
 use reference::{reference_corrections, ReferencePairs};
 use std::marker::PhantomData;
 
-/// Default hourglass coefficient alpha (see [`forces`]): strong enough to keep the zero-energy modes of the
-/// colliding rubber rings out of the stress field, small enough to change the bending period of the oscillating
-/// plate by less than 1% (docs/total-lagrangian.md).
+/// Default hourglass coefficient alpha (see [`forces`]). Measured (docs/total-lagrangian.md): on the colliding
+/// rubber rings it lowers the particle-scale roughness of the stress from 0.37 (off) to 0.28 (alpha = 10: 0.20);
+/// it shortens the bending period of the oscillating plate by less than 1% (8 layers: +8.2% off, +7.3% on, against
+/// thin-plate theory); its force has no potential, so the energy is no longer exactly conserved (plate, 8 layers,
+/// 1.1 periods: 1.3% instead of 0.000%).
 pub const DEFAULT_HOURGLASS: Real = 1.0;
 
 /// Settings of the total-Lagrangian formulation besides [`SolverSettings`].
@@ -126,7 +128,11 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         );
         let tl = TlSettings { contact, ..tl };
         let contact_dt = if bodies.len() > 1 {
-            let min_mass = particles.mass.iter().cloned().fold(Real::INFINITY, Real::min);
+            let min_mass = particles
+                .mass
+                .iter()
+                .cloned()
+                .fold(Real::INFINITY, Real::min);
             contact.stable_time_step::<D>(settings.spacing, min_mass, settings.cfl)
         } else {
             Real::INFINITY
@@ -326,6 +332,20 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             });
     }
 
+    fn fields(&self) -> FieldsView<'_, D> {
+        let p = &self.particles;
+        FieldsView {
+            position: &p.position,
+            velocity: &p.velocity,
+            mass: &p.mass,
+            density: &p.density,
+            stress: &p.stress,
+            body: &p.body,
+            depth: &p.depth,
+            normal: &p.normal,
+        }
+    }
+
     fn stage_accelerations(&mut self) {
         let p = &self.particles;
         let inputs = TlForceInputs {
@@ -348,23 +368,15 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         };
         internal_accelerations::<K, D>(&inputs, &self.pairs, &settings, &mut self.internal);
         if self.has_contact() {
-            let fields = FieldsView {
-                position: &p.position,
-                velocity: &p.velocity,
-                mass: &p.mass,
-                density: &p.density,
-                stress: &p.stress,
-                body: &p.body,
-                depth: &p.depth,
-                normal: &p.normal,
-            };
+            let mut contact = std::mem::take(&mut self.contact);
             penalty_accelerations::<K, D>(
-                &fields,
+                &self.fields(),
                 &self.contact_list,
                 &self.tl.contact,
                 self.settings.spacing,
-                &mut self.contact,
+                &mut contact,
             );
+            self.contact = contact;
         }
     }
 
@@ -457,6 +469,20 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             e[b] += self.volume0[i] * svk_energy_density(f, &self.bodies[b].hooke);
         }
         e
+    }
+
+    /// Potential energy of the penalty contact springs, J (J/m in 2D); see
+    /// [`crate::equations::penalty::penalty_contact_energy`].
+    pub fn contact_energy(&self) -> Real {
+        if !self.has_contact() {
+            return 0.0;
+        }
+        penalty_contact_energy(
+            &self.fields(),
+            &self.contact_list,
+            &self.tl.contact,
+            self.settings.spacing,
+        )
     }
 
     /// The bodies.

@@ -1,0 +1,491 @@
+//! Robust runs: a failing simulation keeps its data and says what, where and when; interpenetrating bodies
+//! stop the run; an interrupted (Ctrl-C) or killed run resumes from its checkpoint to results identical, bit
+//! for bit, to the uninterrupted run; a killed run leaves only complete files; bad checkpoints are refused.
+
+use gearsph::case::Case;
+use gearsph::commands::resume::resume_dir;
+use gearsph::run::{run_case_with, Fault, RunControl, RunOptions};
+use gearsph::AppError;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("gearsph-robust-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// The embedded block impact (two steel blocks at 1 m/s) with these overrides.
+fn blocks(overrides: &[&str]) -> Case {
+    let text = gearsph::case::embedded::get("block-impact").unwrap().text;
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    Case::from_toml(text, "block-impact", &o).unwrap()
+}
+
+/// A small block impact: 1600 particles, 0.5 mm spacing.
+const SMALL: [&str; 3] = [
+    "discretization.spacing=0.5e-3",
+    "solver.end_time=3e-6",
+    "output.snapshot_interval=0.5e-6",
+];
+
+/// The case the command-line tests run: 6400 particles, 0.25 mm spacing, about 330 steps.
+const LONGER: [&str; 3] = [
+    "discretization.spacing=0.25e-3",
+    "solver.end_time=5e-6",
+    "output.snapshot_interval=0.25e-6",
+];
+
+fn read(p: &Path) -> Vec<u8> {
+    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_slice(&read(&dir.join("summary.json"))).unwrap()
+}
+
+/// The files a run's results consist of (relative paths, sorted): everything except the provenance-bearing
+/// summary.json and case.toml, the checkpoint and the figures.
+fn result_files(dir: &Path) -> Vec<String> {
+    let mut v = Vec::new();
+    for sub in ["", "snapshots"] {
+        for e in std::fs::read_dir(dir.join(sub)).unwrap().flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let rel = if sub.is_empty() {
+                name.clone()
+            } else {
+                format!("{sub}/{name}")
+            };
+            let skip = ["summary.json", "case.toml", "checkpoint.bin"].contains(&name.as_str());
+            if e.path().is_file() && !skip {
+                v.push(rel);
+            }
+        }
+    }
+    v.sort();
+    v
+}
+
+/// Asserts that two runs produced the same result files, byte for byte.
+fn assert_same_results(a: &Path, b: &Path) {
+    let fa = result_files(a);
+    assert_eq!(fa, result_files(b), "file lists of {a:?} and {b:?}");
+    assert!(fa.iter().any(|f| f == "history.csv") && fa.iter().any(|f| f.ends_with(".vtu")));
+    for f in &fa {
+        assert!(read(&a.join(f)) == read(&b.join(f)), "{f} differs");
+    }
+}
+
+/// Checks that a VTU file written by gearsph is complete: its header, every appended block with the byte
+/// count and offset the header gives, and the closing tags. Returns the Float64 arrays by name.
+fn check_vtu(path: &Path) -> Result<Vec<(String, Vec<f64>)>, String> {
+    let bytes = read(path);
+    let marker = b"<AppendedData encoding=\"raw\">\n   _";
+    let start = bytes
+        .windows(marker.len())
+        .position(|w| w == marker)
+        .ok_or("no appended data")?
+        + marker.len();
+    let header = std::str::from_utf8(&bytes[..start]).map_err(|e| e.to_string())?;
+    let mut arrays = Vec::new();
+    for line in header.lines().filter(|l| l.contains("<DataArray")) {
+        let attr = |k: &str| -> Option<String> {
+            let i = line.find(&format!(" {k}=\""))? + k.len() + 3;
+            Some(line[i..i + line[i..].find('"')?].to_string())
+        };
+        let offset: usize = attr("offset").ok_or("no offset")?.parse().unwrap();
+        arrays.push((attr("Name").unwrap(), attr("type").unwrap(), offset));
+    }
+    let mut at = 0usize;
+    let mut floats = Vec::new();
+    for (name, ty, offset) in arrays {
+        if offset != at {
+            return Err(format!("{name}: offset {offset}, block at {at}"));
+        }
+        let p = start + at;
+        let len_bytes: [u8; 8] = bytes.get(p..p + 8).ok_or("truncated")?.try_into().unwrap();
+        let len = u64::from_le_bytes(len_bytes) as usize;
+        let data = bytes.get(p + 8..p + 8 + len).ok_or("truncated block")?;
+        if ty == "Float64" {
+            floats.push((
+                name,
+                data.chunks(8)
+                    .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
+                    .collect(),
+            ));
+        }
+        at += 8 + len;
+    }
+    if &bytes[start + at..] != b"\n  </AppendedData>\n</VTKFile>\n" {
+        return Err("bad ending".into());
+    }
+    Ok(floats)
+}
+
+/// Checks that a CSV file is complete: newline-terminated, every row with the header's column count.
+fn check_csv(path: &Path) {
+    let text = String::from_utf8(read(path)).unwrap();
+    assert!(text.ends_with('\n'), "{} is cut", path.display());
+    let mut lines = text.lines();
+    let columns = lines.next().unwrap().split(',').count();
+    for (k, l) in lines.enumerate() {
+        assert_eq!(l.split(',').count(), columns, "{} row {k}", path.display());
+    }
+}
+
+/// Checks that snapshots.pvd is complete XML and that every snapshot it lists is complete.
+fn check_pvd(dir: &Path) -> usize {
+    let text = String::from_utf8(read(&dir.join("snapshots.pvd"))).unwrap();
+    let mut reader = quick_xml::Reader::from_str(&text);
+    let mut files = Vec::new();
+    let mut depth = 0i32;
+    loop {
+        match reader
+            .read_event()
+            .expect("snapshots.pvd is well-formed XML")
+        {
+            quick_xml::events::Event::Start(_) => depth += 1,
+            quick_xml::events::Event::End(_) => depth -= 1,
+            quick_xml::events::Event::Empty(e) if e.name().as_ref() == b"DataSet" => {
+                let f = e.try_get_attribute("file").unwrap().unwrap();
+                files.push(String::from_utf8(f.value.to_vec()).unwrap());
+            }
+            quick_xml::events::Event::Eof => break,
+            _ => {}
+        }
+    }
+    assert_eq!(depth, 0, "snapshots.pvd is not closed");
+    for f in &files {
+        check_vtu(&dir.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+    }
+    files.len()
+}
+
+#[test]
+fn injected_nan_fails_with_exit_3_and_keeps_the_last_good_state() {
+    let dir = temp_dir("nan");
+    let case = blocks(&SMALL);
+    let control = RunControl {
+        fault: Some(Fault::NanStress {
+            step: 30,
+            particle: 39,
+        }),
+        ..RunControl::default()
+    };
+    let err = run_case_with(&case, &RunOptions::new(&dir), &control).unwrap_err();
+    assert!(matches!(err, AppError::SimulationFailed(_)), "{err}");
+    assert_eq!(err.exit_code(), 3);
+    let msg = err.to_string();
+    for part in [
+        "is not finite",
+        "particle ",
+        "of body ",
+        "step ",
+        "t = ",
+        "snapshot_",
+    ] {
+        assert!(msg.contains(part), "`{part}` missing from: {msg}");
+    }
+    let s = summary(&dir);
+    assert_eq!(s["status"], "failed");
+    let f = &s["failure"];
+    assert_eq!(f["kind"], "non_finite");
+    assert_eq!(f["last_good_step"], 30);
+    assert_eq!(s["steps"], 30, "the state written is the last good one");
+    assert!(f["particle"].is_u64() && f["body_name"].is_string() && f["time_s"].is_f64());
+    check_csv(&dir.join("history.csv"));
+    check_csv(&dir.join("probes.csv"));
+    let history = String::from_utf8(read(&dir.join("history.csv"))).unwrap();
+    assert!(history.lines().count() > 10 && !history.contains("NaN"));
+    assert!(history
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with(",min_body_distance_m,contact_width_m"));
+    // The last snapshot is the state after step 30, complete and finite.
+    let last = s["last_snapshot"].as_str().unwrap();
+    let fields = check_vtu(&dir.join(last)).unwrap();
+    assert!(fields.iter().all(|(_, v)| v.iter().all(|x| x.is_finite())));
+    assert_eq!(check_pvd(&dir), s["snapshots"].as_u64().unwrap() as usize);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn interpenetrating_bodies_stop_the_run() {
+    let dir = temp_dir("interpenetration");
+    let mut o = SMALL.to_vec();
+    o.push("output.history_interval=1e-8");
+    let case = blocks(&o);
+    // Particle 39 is the left block's particle at the interface, x = -dx/2; 0.6 dx puts it 0.4 dx from the
+    // right block's first particle.
+    let control = RunControl {
+        fault: Some(Fault::Displace {
+            step: 12,
+            particle: 39,
+            by: [0.3e-3, 0.0, 0.0],
+        }),
+        ..RunControl::default()
+    };
+    let err = run_case_with(&case, &RunOptions::new(&dir), &control).unwrap_err();
+    assert_eq!(err.exit_code(), 3, "{err}");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("bodies `left` and `right` interpenetrate") && msg.contains("step 12"),
+        "{msg}"
+    );
+    let s = summary(&dir);
+    assert_eq!(s["failure"]["kind"], "interpenetration");
+    assert_eq!(s["failure"]["particle"], 39);
+    let history = String::from_utf8(read(&dir.join("history.csv"))).unwrap();
+    let header: Vec<&str> = history.lines().next().unwrap().split(',').collect();
+    let k = header
+        .iter()
+        .position(|c| *c == "min_body_distance_m")
+        .unwrap();
+    let d: Vec<f64> = history
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
+        .collect();
+    assert!((d[0] - 0.5e-3).abs() < 1e-9, "touching blocks: one spacing");
+    assert!(*d.last().unwrap() < 0.25e-3);
+    check_vtu(&dir.join(s["last_snapshot"].as_str().unwrap())).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn interrupted_and_resumed_run_matches_the_uninterrupted_one_bit_for_bit() {
+    let case = blocks(&SMALL);
+    let whole = temp_dir("whole");
+    let control = RunControl {
+        checkpoint_interval: Some(1e-6),
+        ..RunControl::default()
+    };
+    run_case_with(&case, &RunOptions::new(&whole), &control).unwrap();
+    assert_eq!(summary(&whole)["status"], "completed");
+
+    // Stopped at 1.3 us as Ctrl-C would stop it: outputs so far, a checkpoint, exit code 130.
+    let parts = temp_dir("parts");
+    let stopping = RunControl {
+        stop_at_time: Some(1.3e-6),
+        ..control.clone()
+    };
+    let err = run_case_with(&case, &RunOptions::new(&parts), &stopping).unwrap_err();
+    assert!(matches!(err, AppError::Interrupted));
+    assert_eq!(err.exit_code(), 130);
+    let s = summary(&parts);
+    assert_eq!(s["status"], "interrupted");
+    assert_eq!(s["checkpoint"], "checkpoint.bin");
+    check_csv(&parts.join("history.csv"));
+    check_pvd(&parts);
+
+    // A checkpoint of a changed case, a damaged one and one of another version are refused with exit 2.
+    let changed = temp_dir("changed");
+    copy_dir(&parts, &changed);
+    let text = std::fs::read_to_string(changed.join("case.toml")).unwrap();
+    let edited = text.replacen("cfl = 0.3", "cfl = 0.25", 1);
+    assert_ne!(text, edited);
+    std::fs::write(changed.join("case.toml"), edited).unwrap();
+    let err = resume_dir(&RunOptions::new(&changed), &RunControl::default()).unwrap_err();
+    assert_eq!(err.exit_code(), 2);
+    assert!(err.to_string().contains("another case"), "{err}");
+    std::fs::write(changed.join("case.toml"), &text).unwrap();
+    let mut bytes = read(&changed.join("checkpoint.bin"));
+    bytes[1000] ^= 0x10;
+    std::fs::write(changed.join("checkpoint.bin"), &bytes).unwrap();
+    let err = resume_dir(&RunOptions::new(&changed), &RunControl::default()).unwrap_err();
+    assert!(err.to_string().contains("checksum"), "{err}");
+    bytes[1000] ^= 0x10;
+    let version = env!("CARGO_PKG_VERSION").as_bytes();
+    let at = bytes
+        .windows(version.len())
+        .position(|w| w == version)
+        .unwrap();
+    bytes[at] = if bytes[at] == b'9' { b'8' } else { b'9' };
+    let body = bytes.len() - 8;
+    let sum = sph::checkpoint::fnv1a64(&bytes[..body]).to_le_bytes();
+    bytes[body..].copy_from_slice(&sum);
+    std::fs::write(changed.join("checkpoint.bin"), &bytes).unwrap();
+    let err = resume_dir(&RunOptions::new(&changed), &RunControl::default()).unwrap_err();
+    assert_eq!(err.exit_code(), 2);
+    assert!(err.to_string().contains("written by gearsph"), "{err}");
+    let _ = std::fs::remove_dir_all(&changed);
+
+    let resumed = resume_dir(&RunOptions::new(&parts), &RunControl::default()).unwrap();
+    assert_eq!(resumed.summary["status"], "completed");
+    assert_eq!(resumed.summary["resumed"].as_array().unwrap().len(), 1);
+    assert_eq!(
+        resumed.summary["peak_von_mises_pa"],
+        summary(&whole)["peak_von_mises_pa"]
+    );
+    assert_same_results(&whole, &parts);
+
+    // A run killed after its last periodic checkpoint: resuming from it rewrites every later output.
+    let killed = temp_dir("after-checkpoint");
+    copy_dir(&whole, &killed);
+    for f in ["history.csv", "probes.csv", "snapshots.pvd", "summary.json"] {
+        std::fs::remove_file(killed.join(f)).unwrap();
+    }
+    resume_dir(&RunOptions::new(&killed), &RunControl::default()).unwrap();
+    assert_same_results(&whole, &killed);
+    for d in [whole, parts, killed] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to.join("snapshots")).unwrap();
+    for sub in ["", "snapshots"] {
+        for e in std::fs::read_dir(from.join(sub)).unwrap().flatten() {
+            if e.path().is_file() {
+                std::fs::copy(e.path(), to.join(sub).join(e.file_name())).unwrap();
+            }
+        }
+    }
+}
+
+/// The uninterrupted run of [`LONGER`], made once for the command-line tests.
+fn longer_reference() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = temp_dir("longer-whole");
+        run_case_with(
+            &blocks(&LONGER),
+            &RunOptions::new(&dir),
+            &RunControl::default(),
+        )
+        .unwrap();
+        dir
+    })
+}
+
+/// Starts `gearsph run` on [`LONGER`] into `dir` with one thread and checkpoints every 0.5 us.
+fn spawn_longer(dir: &Path) -> std::process::Child {
+    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_gearsph"));
+    cmd.args(["run", "block-impact", "--out", dir.to_str().unwrap()]);
+    for o in LONGER {
+        cmd.args(["--set", o]);
+    }
+    cmd.args([
+        "--no-figures",
+        "--threads",
+        "1",
+        "--checkpoint-interval",
+        "0.5e-6",
+    ])
+    .stdout(std::process::Stdio::null())
+    .stderr(std::process::Stdio::piped())
+    .spawn()
+    .unwrap()
+}
+
+/// Waits until `path` exists (or panics after a minute).
+fn wait_for(path: &Path) {
+    let t0 = Instant::now();
+    while !path.exists() {
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "{path:?} never came"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+fn resume_cli(dir: &Path) -> i32 {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearsph"))
+        .args([
+            "resume",
+            dir.to_str().unwrap(),
+            "--no-figures",
+            "--threads",
+            "2",
+        ])
+        .output()
+        .unwrap();
+    out.status.code().unwrap_or(-1)
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_stops_the_binary_with_130_and_resume_finishes_the_run() {
+    let dir = temp_dir("ctrl-c");
+    let child = spawn_longer(&dir);
+    wait_for(&dir.join("snapshots/snapshot_0002.vtu"));
+    let sent = std::process::Command::new("sh")
+        .args(["-c", &format!("kill -INT {}", child.id())])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("gearsph resume"), "{stderr}");
+    let s = summary(&dir);
+    assert_eq!(s["status"], "interrupted");
+    assert!(s["simulated_time_s"].as_f64().unwrap() < 5e-6);
+    assert!(dir.join("checkpoint.bin").is_file());
+    assert_eq!(check_pvd(&dir), s["snapshots"].as_u64().unwrap() as usize);
+    assert_eq!(resume_cli(&dir), 0);
+    let s = summary(&dir);
+    assert_eq!(s["status"], "completed");
+    assert_eq!(s["resumed"][0]["threads"], 2);
+    assert_same_results(longer_reference(), &dir);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[cfg(unix)]
+#[test]
+fn a_killed_run_leaves_complete_files_and_resumes_to_the_same_results() {
+    let dir = temp_dir("killed");
+    let mut child = spawn_longer(&dir);
+    wait_for(&dir.join("checkpoint.bin"));
+    wait_for(&dir.join("snapshots/snapshot_0004.vtu"));
+    child.kill().unwrap();
+    let status = child.wait().unwrap();
+    assert!(!status.success(), "the run ended before it was killed");
+    // What a killed run leaves: case.toml, history.csv and probes.csv as of the last snapshot or checkpoint,
+    // snapshots.pvd listing only complete snapshots, complete snapshots, the last checkpoint; no summary.json
+    // (written at the end); at most a `*.tmp` of a write in progress, which no reader opens.
+    Case::from_toml(
+        &std::fs::read_to_string(dir.join("case.toml")).unwrap(),
+        "case.toml",
+        &[],
+    )
+    .unwrap();
+    check_csv(&dir.join("history.csv"));
+    check_csv(&dir.join("probes.csv"));
+    assert!(check_pvd(&dir) >= 4);
+    for e in std::fs::read_dir(dir.join("snapshots")).unwrap().flatten() {
+        let p = e.path();
+        if p.extension().is_some_and(|x| x == "vtu") {
+            check_vtu(&p).unwrap_or_else(|err| panic!("{p:?}: {err}"));
+        }
+    }
+    assert_eq!(resume_cli(&dir), 0);
+    let leftovers: Vec<String> = result_files(&dir)
+        .into_iter()
+        .filter(|f| f.ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    assert_same_results(longer_reference(), &dir);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn check_warns_about_very_long_runs() {
+    let w = gearsph::run::long_run_warning(3.6e10).unwrap();
+    assert!(
+        w.contains("3.600e10 particle-steps") && w.contains("10.0 h"),
+        "{w}"
+    );
+    assert!(gearsph::run::long_run_warning(1e9).is_none());
+    // 1600 particles over 1 s of simulated time: about 5e10 particle-steps.
+    let case = blocks(&[
+        "discretization.spacing=0.5e-3",
+        "solver.end_time=1.0",
+        "output.snapshot_interval=0.1",
+    ]);
+    let text = gearsph::run::describe_case(&case).unwrap();
+    assert!(text.contains("warning: a long run"), "{text}");
+}
