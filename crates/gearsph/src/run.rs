@@ -679,6 +679,7 @@ fn run_model<K: Kernel, const D: usize>(
     // On resuming, the outputs of the checkpoint's step boundary were recorded before it was written.
     let mut skip_record = resumed;
     let mut last_good = solver.checkpoint();
+    let first_step = solver.step_count();
     // Each output is taken at the first step at or after its time; the dt is not shortened to hit it exactly.
     let outcome = loop {
         let t = solver.time();
@@ -758,7 +759,8 @@ fn run_model<K: Kernel, const D: usize>(
         if solver.step_count() % 20 == 0 {
             if let Some(b) = &bar {
                 b.set_position((solver.time() / end * 1000.0) as u64);
-                let rate = n as f64 * solver.step_count() as f64 / segment.elapsed().as_secs_f64();
+                let rate = n as f64 * (solver.step_count() - first_step) as f64
+                    / segment.elapsed().as_secs_f64();
                 b.set_message(format!(
                     "t = {:.2} us, {:.2e} particle-steps/s",
                     solver.time() * 1e6,
@@ -903,9 +905,14 @@ fn run_model<K: Kernel, const D: usize>(
             Err(AppError::Interrupted)
         }
         Outcome::Failed(f) => Err(AppError::SimulationFailed(format!(
-            "{}{failure_note}; the last good state (step {}, t = {:.6e} s) is {} ({pvd_len} snapshots in \
-             snapshots.pvd), with history.csv, probes.csv and summary.json, in {}",
+            "{}{failure_note}; {} (step {}, t = {:.6e} s) is {} ({pvd_len} snapshots in snapshots.pvd), \
+             with history.csv, probes.csv and summary.json, in {}",
             f.message,
+            if f.recompute_to.is_some() {
+                "the last good state"
+            } else {
+                "the state it was found in"
+            },
             steps,
             solver.time(),
             last_snapshot.unwrap_or_else(|| "not written".into()),

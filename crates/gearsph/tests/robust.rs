@@ -334,6 +334,55 @@ fn interrupted_and_resumed_run_matches_the_uninterrupted_one_bit_for_bit() {
     }
 }
 
+#[test]
+fn resumed_gear_run_has_the_same_profiles_and_figures() {
+    let o: Vec<String> = [
+        "discretization.spacing=0.4e-3",
+        "solver.end_time=1.2e-6",
+        "output.snapshot_interval=0.3e-6",
+        "output.profile_times=[0.4e-6, 1e-6]",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let text = gearsph::case::embedded::get("paper-60rpm").unwrap().text;
+    let case = Case::from_toml(text, "paper-60rpm", &o).unwrap();
+    let with_figures = |dir: &Path| RunOptions {
+        figures: true,
+        ..RunOptions::new(dir)
+    };
+    let whole = temp_dir("gear-whole");
+    run_case_with(&case, &with_figures(&whole), &RunControl::default()).unwrap();
+    let parts = temp_dir("gear-parts");
+    let stopping = RunControl {
+        stop_at_time: Some(0.7e-6),
+        ..RunControl::default()
+    };
+    let err = run_case_with(&case, &with_figures(&parts), &stopping).unwrap_err();
+    assert_eq!(err.exit_code(), 130);
+    assert!(parts.join("profile_0.4us.csv").is_file());
+    let r = resume_dir(&with_figures(&parts), &RunControl::default()).unwrap();
+    assert_eq!(r.profiles.len(), 2);
+    assert_eq!(r.frames.len(), 5);
+    assert_same_results(&whole, &parts);
+    assert!(result_files(&whole).contains(&"profile_1us.csv".to_string()));
+    let a = summary(&whole);
+    let b = summary(&parts);
+    assert_eq!(a["profiles"], b["profiles"]);
+    assert_eq!(a["peak_position_m"], b["peak_position_m"]);
+    for e in std::fs::read_dir(whole.join("figures")).unwrap().flatten() {
+        let other = parts.join("figures").join(e.file_name());
+        assert!(
+            read(&e.path()) == read(&other),
+            "{:?} differs",
+            e.file_name()
+        );
+    }
+    for d in [whole, parts] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
 fn copy_dir(from: &Path, to: &Path) {
     std::fs::create_dir_all(to.join("snapshots")).unwrap();
     for sub in ["", "snapshots"] {

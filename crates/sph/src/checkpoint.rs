@@ -724,9 +724,11 @@ mod tests {
                 surface: Vec::new(),
             }
         };
+        // Both blocks drift at 300 m/s, so that the neighbour list is rebuilt every few steps, and close at
+        // 2 m/s, so that they interact.
         (
             SolverSettings::paper(dx),
-            vec![body(-6e-3, 2.0, "a"), body(0.0, -2.0, "b")],
+            vec![body(-6e-3, 301.0, "a"), body(0.0, 299.0, "b")],
         )
     }
 
@@ -757,10 +759,13 @@ mod tests {
         for _ in 0..30 {
             a.step().unwrap();
         }
+        let rebuilds = a.neighbour_rebuilds();
+        assert!(rebuilds > 2, "{rebuilds} neighbour-list builds");
         let bytes = a.checkpoint().to_bytes();
         for _ in 0..40 {
             a.step().unwrap();
         }
+        assert!(a.neighbour_rebuilds() > rebuilds + 2);
         let mut b = solver();
         b.restore(SolverCheckpoint::from_bytes(&bytes).unwrap())
             .unwrap();

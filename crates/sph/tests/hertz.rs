@@ -73,9 +73,9 @@ fn study(dx: f64) -> (f64, usize, f64) {
         let mut force = 0.0;
         let n = (HALF_WIDTH / dx) as i64;
         let mut columns = vec![0.0; (2 * n + 1) as usize];
-        for i in 0..p.len() {
+        for (i, a) in acc.iter().enumerate() {
             if p.body[i] == 0 {
-                let f = acc[i].contact[1] * p.mass[i];
+                let f = a.contact[1] * p.mass[i];
                 force -= f;
                 let k = ((p.position[i][0] / dx).round() as i64 + n).clamp(0, 2 * n) as usize;
                 columns[k] -= f;
@@ -89,7 +89,7 @@ fn study(dx: f64) -> (f64, usize, f64) {
         widest = widest.max(b);
         if b >= 4.0 * dx
             && std::env::var_os("HERTZ_PROFILE").is_some()
-            && solver.step_count() % 40 == 0
+            && solver.step_count().is_multiple_of(40)
         {
             let loaded: Vec<String> = columns
                 .iter()

@@ -200,9 +200,9 @@ fn centre_line_traction(solver: &Tl) -> f64 {
     let p = solver.particles();
     let acc = solver.accelerations();
     let (mut sum, mut n) = (0.0, 0usize);
-    for i in 0..p.len() {
-        if p.body[i] == 0 && p.position[i][1].abs() < CENTRE_BAND && acc[i].contact[0] != 0.0 {
-            sum += acc[i].contact[0] * p.mass[i] / BLOCK_DX;
+    for (i, a) in acc.iter().enumerate() {
+        if p.body[i] == 0 && p.position[i][1].abs() < CENTRE_BAND && a.contact[0] != 0.0 {
+            sum += a.contact[0] * p.mass[i] / BLOCK_DX;
             n += 1;
         }
     }

@@ -50,6 +50,12 @@ pub fn resume_dir(opts: &RunOptions, control: &RunControl) -> AppResult<RunResul
         )));
     }
     let case_path = dir.join("case.toml");
+    if !case_path.is_file() {
+        return Err(AppError::bad_input(format!(
+            "resume {}: not the output directory of a run (it has no case.toml)",
+            dir.display()
+        )));
+    }
     let text = std::fs::read_to_string(&case_path).map_err(|e| AppError::io(&case_path, e))?;
     let case = Case::from_toml(&text, &case_path.display().to_string(), &[])?;
     let bytes = read_checkpoint_file(dir)?;

@@ -30,7 +30,12 @@ pub struct RunArgs {
     pub no_figures: bool,
     /// Write checkpoint.bin every this many seconds of simulated time, so that `gearsph resume` can continue
     /// the run after a crash or a kill (Ctrl-C always writes one).
-    #[arg(long = "checkpoint-interval", value_name = "SECONDS", value_parser = parse_interval)]
+    #[arg(
+        long = "checkpoint-interval",
+        value_name = "SECONDS",
+        value_parser = parse_interval,
+        allow_negative_numbers = true
+    )]
     pub checkpoint_interval: Option<f64>,
 }
 

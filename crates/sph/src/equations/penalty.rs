@@ -253,7 +253,7 @@ mod tests {
 
     #[test]
     fn damping_resists_approach_and_never_pulls() {
-        let (k, d, zeta) = (1.0e6, 1.0, 0.5);
+        let (k, d, zeta): (f64, f64, f64) = (1.0e6, 1.0, 0.5);
         let x = Vector::<2>::new(0.99, 0.0);
         let approaching = Vector::<2>::new(-1.0, 0.0);
         let separating = Vector::<2>::new(1.0e3, 0.0);
@@ -274,7 +274,7 @@ mod tests {
         assert_eq!(s.pair_stiffness::<2>(dx), 3.0e9);
         assert!((s.pair_stiffness::<3>(dx) - 3.0e6).abs() < 1e-6);
         // 2D, m = rho dx^2: omega_c = sqrt(4 M / (rho dx^2)) = 2 c / dx.
-        let rho = 3000.0;
+        let rho: f64 = 3000.0;
         let c = (3.0e9 / rho).sqrt();
         let omega = s.contact_frequency::<2>(dx, rho * dx * dx);
         assert!((omega - 2.0 * c / dx).abs() < 1e-9 * omega);
