@@ -63,12 +63,14 @@ pub fn solver_settings(case: &Case, dim: usize) -> AppResult<SolverSettings> {
     let s = &case.solver;
     if s.formulation == Formulation::TotalLagrangian {
         return Err(AppError::bad_input(
-            "solver.formulation = \"total_lagrangian\": not available in this version; allowed: \"updated_lagrangian\"",
+            "solver.formulation = \"total_lagrangian\": not yet available from case files (the library's \
+             sph::total_lagrangian has it); allowed: \"updated_lagrangian\"",
         ));
     }
     if s.contact == ContactModel::Penalty {
         return Err(AppError::bad_input(
-            "solver.contact = \"penalty\": not available in this version; allowed: \"kernel_radius\"",
+            "solver.contact = \"penalty\": not yet available from case files (the library's \
+             sph::equations::penalty has it); allowed: \"kernel_radius\"",
         ));
     }
     let d = &case.discretization;
