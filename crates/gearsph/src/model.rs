@@ -97,6 +97,7 @@ pub fn solver_settings(case: &Case, dim: usize) -> AppResult<SolverSettings> {
             exponent: a.exponent,
         }),
         neighbour_skin: 0.2,
+        penalty: None,
     })
 }
 

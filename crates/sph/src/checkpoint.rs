@@ -19,6 +19,7 @@
 use crate::equations::artificial_stress::ArtificialStress;
 use crate::equations::kinematics::Kinematics;
 use crate::equations::momentum::Acceleration;
+use crate::equations::penalty::PenaltySettings;
 use crate::equations::viscosity::ArtificialViscosity;
 use crate::kernel::Kernel;
 use crate::material::StressState;
@@ -28,7 +29,7 @@ use crate::particles::Particles;
 use crate::solver::{Solver, SolverSettings};
 
 /// Version of the byte format written by [`SolverCheckpoint::to_bytes`]; other versions are refused.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// First bytes of a solver checkpoint.
 const MAGIC: &[u8; 8] = b"SPHSTATE";
@@ -494,6 +495,13 @@ fn write_settings(w: &mut ByteWriter, s: &SolverSettings) {
         w.f64(a.exponent);
     }
     w.f64(s.neighbour_skin);
+    w.bool(s.penalty.is_some());
+    if let Some(pc) = s.penalty {
+        w.f64(pc.stiffness_scale);
+        w.f64(pc.damping);
+        w.f64(pc.distance);
+        w.f64(pc.modulus);
+    }
 }
 
 fn read_settings(r: &mut ByteReader<'_>) -> ReadResult<SolverSettings> {
@@ -541,6 +549,16 @@ fn read_settings(r: &mut ByteReader<'_>) -> ReadResult<SolverSettings> {
         viscosity,
         artificial_stress,
         neighbour_skin: r.f64()?,
+        penalty: if r.bool()? {
+            Some(PenaltySettings {
+                stiffness_scale: r.f64()?,
+                damping: r.f64()?,
+                distance: r.f64()?,
+                modulus: r.f64()?,
+            })
+        } else {
+            None
+        },
     })
 }
 

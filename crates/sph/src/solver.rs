@@ -15,6 +15,7 @@ use crate::equations::constitutive::{stress_rate, HookeConstants};
 use crate::equations::kinematics::{kinematics, Kinematics};
 use crate::equations::momentum::{accelerations, Acceleration, MomentumInputs, MomentumSettings};
 use crate::equations::pair::KernelRadii;
+use crate::equations::penalty::{penalty_accelerations, PenaltySettings};
 use crate::equations::viscosity::ArtificialViscosity;
 use crate::equations::FieldsView;
 use crate::error::{FailureSite, SphError};
@@ -50,6 +51,9 @@ pub struct SolverSettings {
     pub artificial_stress: Option<ArtificialStress>,
     /// Verlet skin of the neighbour list in units of dx: the list is rebuilt after a particle moved half of it.
     pub neighbour_skin: Real,
+    /// Contact between bodies: `None` is the paper's kernel-radius contact (eq. 13); `Some` replaces it by the
+    /// penalty contact of [`crate::equations::penalty`].
+    pub penalty: Option<PenaltySettings>,
 }
 
 impl SolverSettings {
@@ -74,6 +78,7 @@ impl SolverSettings {
                 exponent: 4.0,
             }),
             neighbour_skin: 0.2,
+            penalty: None,
         }
     }
 
@@ -195,7 +200,19 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
                 particles.push(body.positions[k], v, mass, m.density, b as u16, fixed);
             }
         }
-        let radii = settings.radii();
+        let mut settings = settings;
+        settings.penalty = settings.penalty.map(|pc| {
+            pc.with_modulus_of(
+                infos
+                    .iter()
+                    .map(|b| b.material.density * b.sound_speed * b.sound_speed),
+            )
+        });
+        let mut radii = settings.radii();
+        if settings.penalty.is_some() {
+            // The penalty contact replaces the kernel-radius interaction between bodies.
+            radii.contact_cutoff = Real::NEG_INFINITY;
+        }
         let given_surface: Vec<Option<bool>> = bodies
             .iter()
             .flat_map(|b| (0..b.positions.len()).map(move |k| b.surface.get(k).copied()))
@@ -331,7 +348,23 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
             .filter(|(_, &fixed)| !fixed)
             .map(|((v, a), _)| (v.norm(), a.total.norm()))
             .reduce(|| (0.0, 0.0), |x, y| (x.0.max(y.0), x.1.max(y.1)));
-        self.clock.dt(c_max, v_max, a_max)
+        self.clock.dt(c_max, v_max, a_max).min(self.penalty_dt())
+    }
+
+    /// The stable time step of the penalty contact (infinite without it or with one body), s.
+    fn penalty_dt(&self) -> Real {
+        match &self.settings.penalty {
+            Some(pc) if self.bodies.len() > 1 => {
+                let min_mass = self
+                    .particles
+                    .mass
+                    .iter()
+                    .cloned()
+                    .fold(Real::INFINITY, Real::min);
+                pc.stable_time_step::<D>(self.settings.spacing, min_mass, self.settings.cfl)
+            }
+            _ => Real::INFINITY,
+        }
     }
 
     fn kick(&mut self, dt: Real) {
@@ -515,6 +548,22 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
             &settings,
             &mut out,
         );
+        if let Some(pc) = &self.settings.penalty {
+            let mut contact = vec![Vector::<D>::zeros(); out.len()];
+            penalty_accelerations::<K, D>(
+                &self.fields(),
+                &self.neighbours,
+                pc,
+                self.settings.spacing,
+                &mut contact,
+            );
+            out.par_iter_mut()
+                .zip(contact.par_iter())
+                .for_each(|(a, c)| {
+                    a.total += c;
+                    a.contact += c;
+                });
+        }
         self.acc = out;
     }
 
@@ -639,7 +688,7 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
     /// A time-step estimate without particle motion: cfl h_min / c_max, s.
     pub fn nominal_dt(&self) -> Real {
         let c_max = self.sound_speed.iter().cloned().fold(0.0, Real::max);
-        self.clock.dt(c_max, 0.0, 0.0)
+        self.clock.dt(c_max, 0.0, 0.0).min(self.penalty_dt())
     }
 }
 

@@ -222,3 +222,39 @@ fn wave_front_travels_at_the_p_wave_speed() {
     assert!((speed / c - 1.0).abs() < 0.03, "{speed}");
     assert!((first / c - 1.0).abs() < 0.03, "{first}");
 }
+
+/// The same impact with the penalty contact instead of the kernel-radius contact: the contact traction (contact
+/// force over the block height) while the wave is plane, separation, no pull.
+#[test]
+fn equal_block_impact_with_penalty_contact() {
+    let mut settings = SolverSettings::paper(DX);
+    settings.penalty = Some(sph::equations::penalty::PenaltySettings::default());
+    let mut solver = equal_blocks(settings, NX, NY, V_REL);
+    let c = ElasticMaterial::STEEL.p_wave_speed(StressState::PlaneStrain);
+    let t_return = return_time();
+    let height = NY as f64 * DX;
+    let mut tractions = Vec::new();
+    let mut pull: f64 = 0.0;
+    while solver.time() < 2.2 * t_return {
+        solver.step().unwrap();
+        let f = solver.contact_forces()[0][0];
+        pull = pull.max(f);
+        if solver.time() > 0.1 * t_return && solver.time() < 0.4 * t_return {
+            tractions.push(f / height);
+        }
+    }
+    let mean = tractions.iter().sum::<f64>() / tractions.len() as f64;
+    let expected = -7870.0 * c * V_REL / 2.0;
+    let v = body_stats(&solver)
+        .iter()
+        .map(|b| b.com_velocity()[0])
+        .collect::<Vec<_>>();
+    println!(
+        "penalty contact: traction {mean:.4e} Pa vs {expected:.4e} Pa ({:.2}%), rebound {:?}, largest pull {pull:.3e} N/m",
+        100.0 * (mean / expected - 1.0),
+        v
+    );
+    assert!((mean / expected - 1.0).abs() < 0.05);
+    assert!(v[0] < -0.35 * V_REL && v[1] > 0.35 * V_REL);
+    assert!(pull <= 0.0);
+}
