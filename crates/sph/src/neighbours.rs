@@ -16,6 +16,7 @@ const MAX_CELLS_PER_PARTICLE: usize = 8;
 pub struct NeighbourList {
     offsets: Vec<u32>,
     indices: Vec<u32>,
+    owners: Vec<u32>,
     radius: Real,
 }
 
@@ -27,6 +28,7 @@ impl NeighbourList {
             return NeighbourList {
                 offsets: vec![0],
                 indices: Vec::new(),
+                owners: Vec::new(),
                 radius,
             };
         }
@@ -51,12 +53,15 @@ impl NeighbourList {
             offsets.push(total);
         }
         let mut indices = Vec::with_capacity(total as usize);
-        for l in lists {
+        let mut owners = Vec::with_capacity(total as usize);
+        for (i, l) in lists.into_iter().enumerate() {
             indices.extend_from_slice(&l);
+            owners.extend(std::iter::repeat_n(i as u32, l.len()));
         }
         NeighbourList {
             offsets,
             indices,
+            owners,
             radius,
         }
     }
@@ -65,6 +70,20 @@ impl NeighbourList {
     #[inline]
     pub fn of(&self, i: usize) -> &[u32] {
         &self.indices[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+    }
+
+    /// Every directed pair `(i, j)` of the list, in list order.
+    pub fn pairs(&self) -> impl IndexedParallelIterator<Item = (usize, usize)> + '_ {
+        self.owners
+            .par_iter()
+            .zip(self.indices.par_iter())
+            .map(|(&i, &j)| (i as usize, j as usize))
+    }
+
+    /// The positions of particle `i`'s neighbours in the flat index array.
+    #[inline]
+    pub fn range(&self, i: usize) -> std::ops::Range<usize> {
+        self.offsets[i] as usize..self.offsets[i + 1] as usize
     }
 
     /// Number of particles the list was built for.

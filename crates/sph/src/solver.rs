@@ -13,8 +13,11 @@
 use crate::equations::artificial_stress::{artificial_stress_tensor, ArtificialStress};
 use crate::equations::constitutive::{stress_rate, HookeConstants};
 use crate::equations::kinematics::{kinematics, Kinematics};
-use crate::equations::momentum::{accelerations, Acceleration, MomentumInputs, MomentumSettings};
+use crate::equations::momentum::{
+    accelerations, scaled_stresses, Acceleration, MomentumInputs, MomentumSettings,
+};
 use crate::equations::pair::KernelRadii;
+use crate::equations::pair_cache::PairCache;
 use crate::equations::penalty::{penalty_accelerations, PenaltySettings};
 use crate::equations::viscosity::ArtificialViscosity;
 use crate::equations::FieldsView;
@@ -129,6 +132,7 @@ pub struct Solver<K: Kernel, const D: usize> {
     pub(crate) particles: Particles<D>,
     pub(crate) neighbours: NeighbourList,
     pub(crate) list_positions: Vec<Vector<D>>,
+    pub(crate) pairs: PairCache<D>,
     pub(crate) kin: Vec<Kinematics<D>>,
     pub(crate) acc: Vec<Acceleration<D>>,
     pub(crate) art: Vec<Matrix<D>>,
@@ -243,6 +247,7 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
             particles,
             neighbours: NeighbourList::default(),
             list_positions: Vec::new(),
+            pairs: PairCache::default(),
             kin: vec![zero_kin; n],
             acc: vec![zero_acc; n],
             art: Vec::new(),
@@ -477,12 +482,16 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
         }
     }
 
+    /// Stage 1, after evaluating this step's pairs (which stage 3 reuses at the same positions).
     fn stage_kinematics(&mut self) {
+        let mut pairs = std::mem::take(&mut self.pairs);
+        pairs.update::<K>(&self.fields(), &self.neighbours, &self.radii);
+        self.pairs = pairs;
         let mut out = std::mem::take(&mut self.kin);
         kinematics::<K, D>(
             &self.fields(),
             &self.neighbours,
-            &self.radii,
+            &self.pairs,
             self.settings.correction,
             &mut out,
         );
@@ -529,8 +538,13 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
 
     fn stage_accelerations(&mut self) {
         let corrections: Vec<Matrix<D>> = self.kin.iter().map(|k| k.correction).collect();
+        let scaled = scaled_stresses(
+            &self.particles.stress,
+            &self.particles.density,
+            &corrections,
+        );
         let inputs = MomentumInputs {
-            correction: &corrections,
+            scaled_stress: &scaled,
             artificial_stress: &self.art,
             sound_speed: &self.sound_speed,
         };
@@ -545,6 +559,7 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
             &self.fields(),
             &inputs,
             &self.neighbours,
+            &self.pairs,
             &settings,
             &mut out,
         );

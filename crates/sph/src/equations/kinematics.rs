@@ -10,7 +10,7 @@
 //! Density: without correction the paper's continuity sum `drho_i/dt = sum_j m_j (v_i - v_j) . grad_i W_ij`;
 //! with it `drho_i/dt = -rho_i tr(L_i)`, the same equation with the corrected divergence.
 
-use super::pair::{KernelRadii, Pair};
+use super::pair_cache::PairCache;
 use super::FieldsView;
 use crate::kernel::Kernel;
 use crate::math::{try_inverse, Matrix, Real, Vector};
@@ -59,26 +59,22 @@ pub fn kinematics_of<K: Kernel, const D: usize>(
     i: usize,
     f: &FieldsView<'_, D>,
     neighbours: &NeighbourList,
-    radii: &KernelRadii,
+    pairs: &PairCache<D>,
     correct: bool,
 ) -> Kinematics<D> {
     let (x_i, v_i, b_i) = (f.position[i], f.velocity[i], f.body[i]);
     let mut m = Matrix::<D>::zeros();
     let mut g = Matrix::<D>::zeros();
     let mut continuity = 0.0;
-    for &j in neighbours.of(i) {
-        let j = j as usize;
-        let same = f.body[j] == b_i;
-        let Some(p) = Pair::<D>::new::<K>(&x_i, &f.position[j], same, radii, |x| f.gap(i, j, x))
-        else {
-            continue;
-        };
+    for p in pairs.of(neighbours, i) {
+        let j = p.j;
+        let x_ij = x_i - f.position[j];
         let v_ij = v_i - f.velocity[j];
-        if !same && !contact_pair_active(&p.x_ij, &v_ij, &f.stress[i], &f.stress[j]) {
+        if f.body[j] != b_i && !contact_pair_active(&x_ij, &v_ij, &f.stress[i], &f.stress[j]) {
             continue;
         }
         let v_j = f.mass[j] / f.density[j];
-        m -= (p.x_ij * v_j) * p.grad_w.transpose();
+        m -= (x_ij * v_j) * p.grad_w.transpose();
         g -= (v_ij * v_j) * p.grad_w.transpose();
         continuity += f.mass[j] * v_ij.dot(&p.grad_w);
     }
@@ -103,11 +99,11 @@ pub fn kinematics_of<K: Kernel, const D: usize>(
 pub fn kinematics<K: Kernel, const D: usize>(
     f: &FieldsView<'_, D>,
     neighbours: &NeighbourList,
-    radii: &KernelRadii,
+    pairs: &PairCache<D>,
     correct: bool,
     out: &mut [Kinematics<D>],
 ) {
     out.par_iter_mut()
         .enumerate()
-        .for_each(|(i, o)| *o = kinematics_of::<K, D>(i, f, neighbours, radii, correct));
+        .for_each(|(i, o)| *o = kinematics_of::<K, D>(i, f, neighbours, pairs, correct));
 }

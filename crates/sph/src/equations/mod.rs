@@ -8,6 +8,7 @@ pub mod constitutive;
 pub mod kinematics;
 pub mod momentum;
 pub mod pair;
+pub mod pair_cache;
 pub mod penalty;
 pub mod viscosity;
 

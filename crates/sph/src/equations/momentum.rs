@@ -8,7 +8,8 @@
 //! [`super::kinematics::contact_pair_active`]): contact transmits compression and shear, never tension.
 
 use super::artificial_stress::ArtificialStress;
-use super::pair::{KernelRadii, Pair};
+use super::pair::KernelRadii;
+use super::pair_cache::PairCache;
 use super::viscosity::{monaghan_pi, ArtificialViscosity};
 use super::FieldsView;
 use crate::kernel::Kernel;
@@ -18,8 +19,8 @@ use rayon::prelude::*;
 
 /// Per-particle inputs of stage 3 besides the fields.
 pub struct MomentumInputs<'a, const D: usize> {
-    /// Correction matrices B_i from stage 1.
-    pub correction: &'a [Matrix<D>],
+    /// `(sigma_i / rho_i^2) B_i^T` of every particle (see [`scaled_stresses`]), computed once per step.
+    pub scaled_stress: &'a [Matrix<D>],
     /// Artificial stress tensors R_i (empty when off).
     pub artificial_stress: &'a [Matrix<D>],
     /// P-wave speed of each body, m/s.
@@ -55,38 +56,35 @@ pub fn acceleration_of<K: Kernel, const D: usize>(
     f: &FieldsView<'_, D>,
     inp: &MomentumInputs<'_, D>,
     neighbours: &NeighbourList,
+    pairs: &PairCache<D>,
     s: &MomentumSettings,
 ) -> Acceleration<D> {
     let (x_i, v_i, b_i) = (f.position[i], f.velocity[i], f.body[i]);
     let rho_i = f.density[i];
-    let s_i = (f.stress[i] / (rho_i * rho_i)) * inp.correction[i].transpose();
+    let s_i = inp.scaled_stress[i];
     let w_dx = K::w::<D>(s.spacing, s.radii.h);
     let mut total = Vector::<D>::zeros();
     let mut contact = Vector::<D>::zeros();
-    for &j in neighbours.of(i) {
-        let j = j as usize;
+    for p in pairs.of(neighbours, i) {
+        let j = p.j;
         let same = f.body[j] == b_i;
-        let Some(p) = Pair::<D>::new::<K>(&x_i, &f.position[j], same, &s.radii, |x| f.gap(i, j, x))
-        else {
-            continue;
-        };
+        let x_ij = x_i - f.position[j];
         let rho_j = f.density[j];
-        let s_j = (f.stress[j] / (rho_j * rho_j)) * inp.correction[j].transpose();
-        let mut a = (s_i + s_j) * p.grad_w;
+        let mut a = (s_i + inp.scaled_stress[j]) * p.grad_w;
         if let (true, Some(art)) = (same, s.artificial_stress) {
             if !inp.artificial_stress.is_empty() {
-                let fr = (K::w::<D>(p.r, p.h) / w_dx).powf(art.exponent);
+                let fr = kernel_ratio_power(p.w / w_dx, art.exponent);
                 a += (inp.artificial_stress[i] + inp.artificial_stress[j]) * p.grad_w * fr;
             }
         }
         let v_ij = v_i - f.velocity[j];
-        if !same && a.dot(&p.x_ij) <= 0.0 {
+        if !same && a.dot(&x_ij) <= 0.0 {
             // A tensile contact pair: the bodies are free to separate.
             a = Vector::<D>::zeros();
         }
         if let Some(av) = &s.viscosity {
             let c = 0.5 * (inp.sound_speed[b_i as usize] + inp.sound_speed[f.body[j] as usize]);
-            let pi = monaghan_pi(&p.x_ij, &v_ij, p.h, c, 0.5 * (rho_i + rho_j), av);
+            let pi = monaghan_pi(&x_ij, &v_ij, s.radii.h, c, 0.5 * (rho_i + rho_j), av);
             a -= p.grad_w * pi;
         }
         let a = a * f.mass[j];
@@ -98,15 +96,41 @@ pub fn acceleration_of<K: Kernel, const D: usize>(
     Acceleration { total, contact }
 }
 
+/// `(sigma_i / rho_i^2) B_i^T` for every particle: the per-particle factor of the momentum sum, formed once per
+/// step instead of once per pair.
+pub fn scaled_stresses<const D: usize>(
+    stress: &[Matrix<D>],
+    density: &[Real],
+    correction: &[Matrix<D>],
+) -> Vec<Matrix<D>> {
+    stress
+        .par_iter()
+        .zip(density.par_iter())
+        .zip(correction.par_iter())
+        .map(|((s, &rho), b)| (s / (rho * rho)) * b.transpose())
+        .collect()
+}
+
+/// `ratio^n` of the artificial stress, by repeated multiplication for the usual integral exponents.
+#[inline]
+fn kernel_ratio_power(ratio: Real, exponent: Real) -> Real {
+    if exponent == exponent.trunc() && (0.0..=16.0).contains(&exponent) {
+        ratio.powi(exponent as i32)
+    } else {
+        ratio.powf(exponent)
+    }
+}
+
 /// Stage 3 for every particle, in parallel.
 pub fn accelerations<K: Kernel, const D: usize>(
     f: &FieldsView<'_, D>,
     inp: &MomentumInputs<'_, D>,
     neighbours: &NeighbourList,
+    pairs: &PairCache<D>,
     s: &MomentumSettings,
     out: &mut [Acceleration<D>],
 ) {
     out.par_iter_mut()
         .enumerate()
-        .for_each(|(i, o)| *o = acceleration_of::<K, D>(i, f, inp, neighbours, s));
+        .for_each(|(i, o)| *o = acceleration_of::<K, D>(i, f, inp, neighbours, pairs, s));
 }
