@@ -5,7 +5,8 @@
 //! - [`Outline`]: the surface sampled as a polygon ([`Teeth::All`] or a [`Teeth::Sector`]).
 //! - [`GearPair`]: two gears at their working centre distance, contact ratio, backlash, and [`Placement`] of a
 //!   tooth pair in contact.
-//! - [`GearParticles`] / [`GearParticles3`]: square-lattice particle models; [`extrude`] to 3D.
+//! - [`GearParticles`] / [`GearParticles3`]: square-lattice particle models ([`Gear::particles`]) and models with
+//!   layers that follow the surface ([`Gear::particles_fitted`]); [`extrude`] to 3D.
 //! - [`export`]: SVG and CSV outlines, PDB particles.
 //!
 //! Units are SI (metres, radians); the gear frame has its centre at the origin and tooth 0 centred on +y.
@@ -13,6 +14,7 @@
 
 mod error;
 pub mod export;
+mod fitted;
 mod flank;
 mod gear;
 pub mod involute;
@@ -22,6 +24,7 @@ mod particles;
 pub mod polygon;
 
 pub use error::GearError;
+pub use fitted::{FITTED_LATTICE_OFFSET, FITTED_MIN_DISTANCE, MAX_FITTED_LAYERS};
 pub use flank::FlankPoint;
 pub use gear::{
     BasicRack, Flank, Gear, GearSpec, MAX_PRESSURE_ANGLE_DEG, MIN_PRESSURE_ANGLE_DEG, MIN_TEETH,

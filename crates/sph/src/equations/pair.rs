@@ -96,8 +96,10 @@ impl<const D: usize> Pair<D> {
 
 /// Surface gap of a pair of particles of different bodies: `|x_ij . n_ij| - d_i - d_j`, the distance of the two
 /// bodies' outermost particle layers measured along the contact normal `n_ij = (n_i - n_j)/|n_i - n_j|`, from
-/// the particles' outward surface normals `n` and depths below the surface `d`. Where neither particle has a
-/// normal (deep inside), the distance `r_ij - d_i - d_j` is used.
+/// the particles' outward surface normals `n` and depths below the surface `d`. The projection is used only for
+/// surfaces that face each other (`n_i . n_j < -0.9`); elsewhere (particles deep inside without a normal, edges
+/// and corners whose normals mix two faces, two particles of one end face in 3D) the distance `r_ij - d_i - d_j`
+/// is used, which never lets particles interact before their centres are within reach.
 #[inline]
 pub fn surface_gap<const D: usize>(
     x_ij: &Vector<D>,
@@ -106,15 +108,17 @@ pub fn surface_gap<const D: usize>(
     depth_i: Real,
     depth_j: Real,
 ) -> Real {
-    let n = normal_i - normal_j;
-    let len = n.norm();
-    let along = if len > 1e-6 {
-        x_ij.dot(&n).abs() / len
+    let along = if normal_i.dot(normal_j) < FACING {
+        let n = normal_i - normal_j;
+        x_ij.dot(&n).abs() / n.norm()
     } else {
         x_ij.norm()
     };
     along - depth_i - depth_j
 }
+
+/// Largest `n_i . n_j` of two surfaces that face each other across a contact.
+const FACING: Real = -0.9;
 
 #[cfg(test)]
 mod tests {

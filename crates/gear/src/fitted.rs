@@ -1,0 +1,679 @@
+//! Surface-fitted particle models: layers that follow the exact outline of the teeth over the square lattice.
+//!
+//! Layer k (k = 0..layers) lies on the curve offset inwards from the outer outline (root lands, fillets, flanks,
+//! tips) by (k + 1/2) dx. The offset is computed pointwise from the exact outline, densely sampled (spacing dx / 16)
+//! with its outward normals, with a fan of normals at concave corners (the fillet-involute junction of an undercut
+//! tooth); offset points closer than (k + 1/2) dx to the outline (the swallow-tails at the convex tip corners and
+//! wherever the curvature radius is below the offset) are dropped, and the ends of the pieces left are joined at
+//! their intersection, a corner of the offset curve. Particles go on each corner and are spaced equally in arc
+//! length between (round(length / dx) intervals); beyond the layers the lattice of [`Gear::particles`] keeps the
+//! nodes at least (layers + [`FITTED_LATTICE_OFFSET`]) dx from the outline.
+
+use crate::error::{mm, GearError};
+use crate::gear::{rotate, Gear};
+use crate::outline::Teeth;
+use crate::pair::Pose;
+use crate::particles::{GearParticles, Region};
+use std::collections::HashMap;
+use std::f64::consts::PI;
+
+/// Most surface-fitted layers a model may have.
+pub const MAX_FITTED_LAYERS: usize = 8;
+
+/// Lattice nodes are kept at a distance of at least (layers + this) dx from the outer outline (spacings); the
+/// deepest layer lies at (layers - 1/2) dx, so layer and lattice are at least 0.7 dx apart.
+pub const FITTED_LATTICE_OFFSET: f64 = 0.2;
+
+/// Least distance between two particles of a fitted model, in spacings; a particle closer to an earlier one is
+/// dropped.
+pub const FITTED_MIN_DISTANCE: f64 = 0.6;
+
+/// Dense samples of the outline per particle spacing.
+const SAMPLES_PER_SPACING: f64 = 16.0;
+
+/// Parameter samples per curve piece for its arc length.
+const LENGTH_SAMPLES: usize = 256;
+
+/// A point of the exact outline with its outward unit normal.
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    p: [f64; 2],
+    n: [f64; 2],
+}
+
+fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+/// A point of the circle of `radius` at polar angle psi from +y towards +x, with its radial normal.
+fn circle_node(radius: f64, psi: f64) -> Node {
+    let (s, c) = psi.sin_cos();
+    Node {
+        p: [radius * s, radius * c],
+        n: [s, c],
+    }
+}
+
+/// Samples `f` on [t0, t1] with both ends, evenly in arc length, at most `h` apart.
+fn sample_curve(f: impl Fn(f64) -> Node, t0: f64, t1: f64, h: f64) -> Vec<Node> {
+    let params: Vec<f64> = (0..=LENGTH_SAMPLES)
+        .map(|k| t0 + (t1 - t0) * k as f64 / LENGTH_SAMPLES as f64)
+        .collect();
+    let mut lengths = Vec::with_capacity(params.len());
+    let mut total = 0.0;
+    let mut prev = f(t0).p;
+    for &t in &params {
+        let p = f(t).p;
+        total += dist(p, prev);
+        lengths.push(total);
+        prev = p;
+    }
+    let n = ((total / h).ceil() as usize).max(1);
+    (0..=n)
+        .map(|k| {
+            let target = total * k as f64 / n as f64;
+            let seg = lengths
+                .partition_point(|&l| l < target)
+                .clamp(1, params.len() - 1);
+            let (l0, l1) = (lengths[seg - 1], lengths[seg]);
+            let w = if l1 > l0 {
+                ((target - l0) / (l1 - l0)).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            f(params[seg - 1] + w * (params[seg] - params[seg - 1]))
+        })
+        .collect()
+}
+
+/// Sample points in a uniform grid of square cells, for "is any point closer than r" queries.
+struct Grid {
+    lo: [f64; 2],
+    cell: f64,
+    dims: [usize; 2],
+    start: Vec<u32>,
+    items: Vec<[f64; 2]>,
+}
+
+impl Grid {
+    /// Cells of `cell` (enlarged to keep at most 2048 cells a side).
+    fn new(points: &[[f64; 2]], cell: f64) -> Grid {
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in points {
+            for d in 0..2 {
+                lo[d] = lo[d].min(p[d]);
+                hi[d] = hi[d].max(p[d]);
+            }
+        }
+        let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+        let cell = cell.max(extent / 2048.0);
+        let dims = [0, 1].map(|d| ((hi[d] - lo[d]) / cell).floor() as usize + 1);
+        let mut grid = Grid {
+            lo,
+            cell,
+            dims,
+            start: vec![0; dims[0] * dims[1] + 1],
+            items: vec![[0.0; 2]; points.len()],
+        };
+        let index: Vec<usize> = points.iter().map(|&p| grid.index(p)).collect();
+        for &c in &index {
+            grid.start[c + 1] += 1;
+        }
+        for c in 0..dims[0] * dims[1] {
+            grid.start[c + 1] += grid.start[c];
+        }
+        let mut fill = grid.start.clone();
+        for (p, &c) in points.iter().zip(&index) {
+            grid.items[fill[c] as usize] = *p;
+            fill[c] += 1;
+        }
+        grid
+    }
+
+    fn coord(&self, v: f64, d: usize) -> usize {
+        (((v - self.lo[d]) / self.cell).floor().max(0.0) as usize).min(self.dims[d] - 1)
+    }
+
+    fn index(&self, p: [f64; 2]) -> usize {
+        self.coord(p[1], 1) * self.dims[0] + self.coord(p[0], 0)
+    }
+
+    /// Whether a point lies closer than `r` to `q`.
+    fn any_closer(&self, q: [f64; 2], r: f64) -> bool {
+        let r2 = r * r;
+        let (x0, x1) = (self.coord(q[0] - r, 0), self.coord(q[0] + r, 0));
+        let (y0, y1) = (self.coord(q[1] - r, 1), self.coord(q[1] + r, 1));
+        for cy in y0..=y1 {
+            let row = cy * self.dims[0];
+            let (a, b) = (
+                self.start[row + x0] as usize,
+                self.start[row + x1 + 1] as usize,
+            );
+            for p in &self.items[a..b] {
+                let (ex, ey) = (p[0] - q[0], p[1] - q[1]);
+                if ex * ex + ey * ey < r2 {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}
+
+/// The outer outline of the modelled teeth, gear frame, counter-clockwise, as smooth pieces sampled densely.
+struct DenseOutline {
+    pieces: Vec<Vec<Node>>,
+    /// All teeth: the pieces close up.
+    closed: bool,
+    /// Sector: unit directions of the first and last radial cut, and the angle between them (counter-clockwise).
+    cuts: Option<([f64; 2], [f64; 2], f64)>,
+}
+
+impl DenseOutline {
+    /// Whether `q` lies in the sector's wedge (always for a whole gear).
+    fn in_wedge(&self, q: [f64; 2]) -> bool {
+        match self.cuts {
+            None => true,
+            Some((c0, _, span)) => {
+                let eps = 1e-12;
+                let mut theta = cross(c0, q).atan2(dot(c0, q));
+                if theta < -eps {
+                    theta += 2.0 * PI;
+                }
+                theta >= -eps && theta <= span + eps
+            }
+        }
+    }
+
+    /// Distance from `q` to the nearer radial cut (a ray from the centre); infinite for a whole gear.
+    fn cut_distance(&self, q: [f64; 2]) -> f64 {
+        self.cuts.map_or(f64::INFINITY, |(c0, c1, _)| {
+            let ray = |c: [f64; 2]| {
+                if dot(c, q) > 0.0 {
+                    cross(c, q).abs()
+                } else {
+                    q[0].hypot(q[1])
+                }
+            };
+            ray(c0).min(ray(c1))
+        })
+    }
+
+    /// Points of the curve offset inwards by `d`, in order, with a fan of normals (points at most `h` apart)
+    /// across every concave corner.
+    fn offset(&self, d: f64, h: f64) -> Vec<[f64; 2]> {
+        let mut out = Vec::new();
+        let count = self.pieces.len();
+        for (i, piece) in self.pieces.iter().enumerate() {
+            let prev = if i > 0 {
+                self.pieces[i - 1].last()
+            } else if self.closed {
+                self.pieces[count - 1].last()
+            } else {
+                None
+            };
+            let skip = match prev {
+                Some(end) => {
+                    let next = piece[0].n;
+                    let turn = cross(end.n, next).atan2(dot(end.n, next));
+                    if turn < -1e-12 {
+                        let steps = ((turn.abs() * d / h).ceil() as usize).max(1);
+                        for s in 1..steps {
+                            let n = rotate(end.n, turn * s as f64 / steps as f64);
+                            out.push([end.p[0] - d * n[0], end.p[1] - d * n[1]]);
+                        }
+                    }
+                    1
+                }
+                None => 0,
+            };
+            for node in &piece[skip.min(piece.len())..] {
+                out.push([node.p[0] - d * node.n[0], node.p[1] - d * node.n[1]]);
+            }
+        }
+        out
+    }
+}
+
+impl Gear {
+    /// The exact outer outline of `teeth` (root lands, fillets, involutes, tips), samples at most `h` apart.
+    fn dense_outline(&self, teeth: Teeth, h: f64) -> DenseOutline {
+        let z = self.teeth();
+        let (first, count) = match teeth {
+            Teeth::All => (0i64, z as i64),
+            Teeth::Sector(k) => (-(((k - 1) / 2) as i64), k as i64),
+        };
+        let tau = 2.0 * PI / z as f64;
+        let (r_f, r_a) = (self.root_radius(), self.tip_radius());
+        let (b0, b1) = self.fillet_range();
+        let (d0, d1) = self.involute_roll_range();
+        let fillet = |beta: f64| {
+            let c = self.fillet_point(beta);
+            Node {
+                p: c.p,
+                n: c.normal,
+            }
+        };
+        let involute = |d: f64| {
+            let c = self.involute_point(d);
+            Node {
+                p: c.p,
+                n: c.normal,
+            }
+        };
+        let mirror = |v: &[Node]| -> Vec<Node> {
+            v.iter()
+                .rev()
+                .map(|c| Node {
+                    p: [-c.p[0], c.p[1]],
+                    n: [-c.n[0], c.n[1]],
+                })
+                .collect()
+        };
+        let right_fillet = sample_curve(fillet, b0, b1, h);
+        let right_involute = sample_curve(involute, d0, d1, h);
+        let root_psi = right_fillet[0].p[0].atan2(right_fillet[0].p[1]);
+        let tip_psi = right_involute[right_involute.len() - 1].p[0]
+            .atan2(right_involute[right_involute.len() - 1].p[1]);
+        let arc = |radius: f64, psi0: f64, psi1: f64| {
+            sample_curve(|psi| circle_node(radius, psi), psi0, psi1, h)
+        };
+        let cell = [
+            arc(r_f, tau / 2.0, root_psi),
+            right_fillet.clone(),
+            right_involute.clone(),
+            arc(r_a, tip_psi, -tip_psi),
+            mirror(&right_involute),
+            mirror(&right_fillet),
+            arc(r_f, -root_psi, -tau / 2.0),
+        ];
+        let mut pieces = Vec::with_capacity(cell.len() * count as usize);
+        for j in first..first + count {
+            let turn = j as f64 * tau;
+            for piece in &cell {
+                pieces.push(
+                    piece
+                        .iter()
+                        .map(|c| Node {
+                            p: rotate(c.p, turn),
+                            n: rotate(c.n, turn),
+                        })
+                        .collect(),
+                );
+            }
+        }
+        let cuts = match teeth {
+            Teeth::All => None,
+            Teeth::Sector(_) => {
+                let c0 = rotate([0.0, 1.0], (first as f64 - 0.5) * tau);
+                let span = count as f64 * tau;
+                Some((c0, rotate(c0, span), span))
+            }
+        };
+        DenseOutline {
+            pieces,
+            closed: matches!(teeth, Teeth::All),
+            cuts,
+        }
+    }
+
+    /// Particles in `layers` layers that follow the outer outline of `teeth`, over the square lattice of
+    /// [`Gear::particles`] inside them; placed by `pose`. Same regions, spacing and area per particle (dx^2) as
+    /// [`Gear::particles`]; `layers = 0` is [`Gear::particles`] itself.
+    ///
+    /// Layer k = 0..layers lies on the outline (root lands, fillets, flanks, tips of the modelled teeth) offset
+    /// inwards by (k + 1/2) dx, with a particle on each corner of the offset curve (where the offsets of flank and
+    /// tip meet) and particles equally spaced in arc length between, round(length / dx) intervals; at the radial
+    /// cuts of a sector the end particles lie half a spacing inside. Lattice nodes are kept at a distance of at
+    /// least (layers + [`FITTED_LATTICE_OFFSET`]) dx from the outer outline; the inner rim boundary and the radial
+    /// cuts stay lattice-sampled. A particle closer than [`FITTED_MIN_DISTANCE`] dx to an earlier one is dropped.
+    ///
+    /// Order: layer 0 (counter-clockwise along the outline), layer 1, ..., then the lattice nodes in the order of
+    /// [`Gear::particles`]. `on_surface`: layer 0, the layer particles within 0.8 dx of a radial cut, and the
+    /// lattice nodes [`Gear::particles`] marks (a missing lattice neighbour: the rim's inner arc, the cuts).
+    ///
+    /// Refused: what [`Gear::particles`] refuses; more than [`MAX_FITTED_LAYERS`] layers; layers that do not
+    /// leave a spacing between the deepest layers of the two flanks at the tip (tip thickness below
+    /// (2 layers + 1) dx), or reach within a spacing of the rim's inner boundary ((layers + 1) dx above the rim
+    /// depth).
+    pub fn particles_fitted(
+        &self,
+        teeth: Teeth,
+        rim_depth: f64,
+        hold_depth: f64,
+        dx: f64,
+        pose: &Pose,
+        layers: usize,
+    ) -> Result<GearParticles, GearError> {
+        if layers > MAX_FITTED_LAYERS {
+            return Err(GearError::parameter(
+                "layers",
+                layers.to_string(),
+                format!("at most {MAX_FITTED_LAYERS} surface-fitted layers"),
+            ));
+        }
+        let lattice = self.particles(teeth, rim_depth, hold_depth, dx, pose)?;
+        if layers == 0 {
+            return Ok(lattice);
+        }
+        let s_a = self.tip_thickness();
+        let by_tip = ((s_a / dx - 1.0) / 2.0).floor().max(0.0) as usize;
+        let by_rim = ((rim_depth / dx + 1e-9).floor() as usize).saturating_sub(1);
+        if layers > by_tip || layers > by_rim {
+            return Err(GearError::parameter(
+                "layers",
+                layers.to_string(),
+                format!(
+                    "the tip land ({}) must hold 2 layers + 1 spacings and the rim ({}) layers + 1 at spacing {}; \
+                     at most {} layers",
+                    mm(s_a),
+                    mm(rim_depth),
+                    mm(dx),
+                    by_tip.min(by_rim)
+                ),
+            ));
+        }
+        let h = dx / SAMPLES_PER_SPACING;
+        let outline = self.dense_outline(teeth, h);
+        let samples: Vec<[f64; 2]> = outline.pieces.iter().flatten().map(|c| c.p).collect();
+        let grid = Grid::new(&samples, dx);
+
+        let mut layer_points: Vec<(usize, [f64; 2])> = Vec::new();
+        for k in 0..layers {
+            let d = (k as f64 + 0.5) * dx;
+            let points = outline.offset(d, h);
+            let keep: Vec<bool> = points
+                .iter()
+                .map(|&q| outline.in_wedge(q) && !grid.any_closer(q, d * (1.0 - 1e-9)))
+                .collect();
+            for curve in join_runs(&points, &keep, outline.closed, dx) {
+                for q in place(&curve, dx) {
+                    layer_points.push((k, q));
+                }
+            }
+        }
+
+        let r_f = self.root_radius();
+        let r_hold = r_f - rim_depth + hold_depth;
+        let keep_from = (layers as f64 + FITTED_LATTICE_OFFSET) * dx;
+        let band = r_f - (layers as f64 + 2.0) * dx;
+        let to_gear = |q: [f64; 2]| rotate(sub(q, pose.centre), -pose.rotation);
+
+        let mut out = GearParticles {
+            positions: Vec::with_capacity(lattice.positions.len() + layer_points.len()),
+            region: Vec::new(),
+            on_surface: Vec::new(),
+            volume_per_particle: dx * dx,
+            spacing: dx,
+        };
+        let cell = FITTED_MIN_DISTANCE * dx;
+        let mut taken: HashMap<(i64, i64), Vec<[f64; 2]>> = HashMap::new();
+        let mut admit = |q: [f64; 2]| -> bool {
+            let key = ((q[0] / cell).floor() as i64, (q[1] / cell).floor() as i64);
+            for ix in key.0 - 1..=key.0 + 1 {
+                for iy in key.1 - 1..=key.1 + 1 {
+                    if let Some(v) = taken.get(&(ix, iy)) {
+                        if v.iter().any(|&p| dist(p, q) < cell) {
+                            return false;
+                        }
+                    }
+                }
+            }
+            taken.entry(key).or_default().push(q);
+            true
+        };
+        let region = |radius: f64| {
+            if radius > r_f {
+                Region::Tooth
+            } else if radius < r_hold {
+                Region::RimCut
+            } else {
+                Region::Rim
+            }
+        };
+        for &(k, q) in &layer_points {
+            if !admit(q) {
+                continue;
+            }
+            out.positions.push(pose.apply(q));
+            out.region.push(region(q[0].hypot(q[1])));
+            out.on_surface
+                .push(k == 0 || outline.cut_distance(q) < 0.8 * dx);
+        }
+        for (idx, &placed) in lattice.positions.iter().enumerate() {
+            let q = to_gear(placed);
+            let radius = q[0].hypot(q[1]);
+            if radius >= r_f - keep_from && grid.any_closer(q, keep_from) {
+                continue;
+            }
+            if radius >= band && !admit(q) {
+                continue;
+            }
+            out.positions.push(placed);
+            out.region.push(lattice.region[idx]);
+            out.on_surface.push(lattice.on_surface[idx]);
+        }
+        Ok(out)
+    }
+}
+
+/// A piece of an offset curve: points in order, the corners among them, and the dropped points just before and
+/// after it (where the offset came too close to the outline).
+struct Chain {
+    pts: Vec<[f64; 2]>,
+    corner: Vec<bool>,
+    before: Option<[f64; 2]>,
+    after: Option<[f64; 2]>,
+}
+
+/// An offset curve after trimming: a polyline, its corners, and whether it closes on itself.
+struct Curve {
+    pts: Vec<[f64; 2]>,
+    corner: Vec<bool>,
+    closed: bool,
+}
+
+/// How the end of `a` connects to the start of `b`: not at all (`None`), directly (`Some(None)`), or through the
+/// corner where the two trimmed offsets cross (`Some(Some(c))`).
+fn junction(a: &Chain, b: &Chain, dx: f64) -> Option<Option<[f64; 2]>> {
+    let a1 = *a.pts.last()?;
+    let b1 = *b.pts.first()?;
+    if let (Some(a2), Some(b0)) = (a.after, b.before) {
+        let (u, v) = (sub(a2, a1), sub(b1, b0));
+        let den = cross(u, v);
+        if a2 != b0 && den != 0.0 {
+            let w = sub(b0, a1);
+            let (s, t) = (cross(w, v) / den, cross(w, u) / den);
+            if (-0.5..=1.5).contains(&s) && (-0.5..=1.5).contains(&t) {
+                let c = [a1[0] + s * u[0], a1[1] + s * u[1]];
+                if dist(c, a1) <= dx && dist(c, b1) <= dx {
+                    return Some(Some(c));
+                }
+            }
+        }
+    }
+    (dist(a1, b1) <= dx).then_some(None)
+}
+
+fn append(a: &mut Chain, b: Chain, corner: Option<[f64; 2]>) {
+    if let Some(c) = corner {
+        a.pts.push(c);
+        a.corner.push(true);
+    }
+    a.pts.extend(b.pts);
+    a.corner.extend(b.corner);
+    a.after = b.after;
+}
+
+/// Splits the offset points into the runs kept and joins neighbouring runs (at their crossing where they have one).
+fn join_runs(pts: &[[f64; 2]], keep: &[bool], closed: bool, dx: f64) -> Vec<Curve> {
+    let n = pts.len();
+    if keep.iter().all(|&k| k) {
+        return vec![Curve {
+            pts: pts.to_vec(),
+            corner: vec![false; n],
+            closed,
+        }];
+    }
+    if !keep.iter().any(|&k| k) {
+        return Vec::new();
+    }
+    let start = if closed {
+        (0..n)
+            .find(|&i| keep[i] && !keep[(i + n - 1) % n])
+            .expect("a kept point after a dropped one")
+    } else {
+        0
+    };
+    let mut chains: Vec<Chain> = Vec::new();
+    let mut cur: Option<Chain> = None;
+    for s in 0..n {
+        let i = (start + s) % n;
+        if keep[i] {
+            match cur.as_mut() {
+                Some(c) => {
+                    c.pts.push(pts[i]);
+                    c.corner.push(false);
+                }
+                None => {
+                    cur = Some(Chain {
+                        pts: vec![pts[i]],
+                        corner: vec![false],
+                        before: (closed || s > 0).then(|| pts[(i + n - 1) % n]),
+                        after: None,
+                    })
+                }
+            }
+        } else if let Some(mut c) = cur.take() {
+            c.after = Some(pts[i]);
+            chains.push(c);
+        }
+    }
+    chains.extend(cur);
+    let mut joined: Vec<Chain> = Vec::new();
+    for c in chains {
+        match joined.last_mut() {
+            Some(last) => match junction(last, &c, dx) {
+                Some(corner) => append(last, c, corner),
+                None => joined.push(c),
+            },
+            None => joined.push(c),
+        }
+    }
+    let mut curves: Vec<Curve> = Vec::new();
+    if closed && !joined.is_empty() {
+        let m = joined.len() - 1;
+        if let Some(corner) = junction(&joined[m], &joined[0], dx) {
+            if m == 0 {
+                let mut c = joined.pop().expect("one chain");
+                if let Some(p) = corner {
+                    c.pts.push(p);
+                    c.corner.push(true);
+                }
+                return vec![Curve {
+                    pts: c.pts,
+                    corner: c.corner,
+                    closed: true,
+                }];
+            }
+            let first = joined.remove(0);
+            let mut last = joined.pop().expect("two chains");
+            append(&mut last, first, corner);
+            joined.insert(0, last);
+        }
+    }
+    for c in joined {
+        curves.push(Curve {
+            pts: c.pts,
+            corner: c.corner,
+            closed: false,
+        });
+    }
+    curves
+}
+
+/// Particle positions along a curve: one on each corner, equally spaced in arc length between corners
+/// (round(length / dx) intervals, at least one), and at a free end the last particle half a spacing inside
+/// (round(length / dx - 1/2) particles besides the corner). Without corners: round(length / dx) particles, half a
+/// spacing inside the ends of an open curve.
+fn place(curve: &Curve, dx: f64) -> Vec<[f64; 2]> {
+    let pts = &curve.pts;
+    let n = pts.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let mut cum = Vec::with_capacity(n + 1);
+    cum.push(0.0);
+    for i in 1..n {
+        cum.push(cum[i - 1] + dist(pts[i - 1], pts[i]));
+    }
+    if curve.closed {
+        cum.push(cum[n - 1] + dist(pts[n - 1], pts[0]));
+    }
+    let total = *cum.last().expect("at least one length");
+    let at = |s: f64| -> [f64; 2] {
+        let seg = cum.partition_point(|&l| l < s).clamp(1, cum.len() - 1);
+        let (l0, l1) = (cum[seg - 1], cum[seg]);
+        let (a, b) = (pts[seg - 1], pts[seg % n]);
+        let w = if l1 > l0 {
+            ((s - l0) / (l1 - l0)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        [a[0] + w * (b[0] - a[0]), a[1] + w * (b[1] - a[1])]
+    };
+    let corners: Vec<f64> = (0..n)
+        .filter(|&i| curve.corner[i])
+        .map(|i| cum[i])
+        .collect();
+    let mut arcs: Vec<f64> = Vec::new();
+    if corners.is_empty() {
+        let count = (total / dx).round() as usize;
+        let step = total / count.max(1) as f64;
+        let shift = if curve.closed { 0.0 } else { 0.5 };
+        arcs.extend((0..count).map(|i| (i as f64 + shift) * step));
+    } else {
+        let free_end = |length: f64| -> (usize, f64) {
+            let count = (length / dx - 0.5).round().max(0.0) as usize;
+            (count, length / (count as f64 + 0.5))
+        };
+        let between = |a: f64, b: f64, arcs: &mut Vec<f64>| {
+            let count = (((b - a) / dx).round() as usize).max(1);
+            arcs.extend((0..count).map(|i| a + (b - a) * i as f64 / count as f64));
+        };
+        let last = corners[corners.len() - 1];
+        if curve.closed {
+            for w in corners.windows(2) {
+                between(w[0], w[1], &mut arcs);
+            }
+            between(last, corners[0] + total, &mut arcs);
+            for s in arcs.iter_mut() {
+                if *s >= total {
+                    *s -= total;
+                }
+            }
+        } else {
+            let (count, step) = free_end(corners[0]);
+            arcs.extend((1..=count).rev().map(|i| corners[0] - i as f64 * step));
+            for w in corners.windows(2) {
+                between(w[0], w[1], &mut arcs);
+            }
+            arcs.push(last);
+            let (count, step) = free_end(total - last);
+            arcs.extend((1..=count).map(|i| last + i as f64 * step));
+        }
+    }
+    arcs.into_iter().map(at).collect()
+}
