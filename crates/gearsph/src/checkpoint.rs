@@ -1,7 +1,8 @@
 //! Checkpoints of a run: `checkpoint.bin` in the output directory, from which `gearsph resume DIR` continues
 //! the run with results identical, bit for bit, to those of the uninterrupted run.
 //!
-//! A checkpoint holds, besides the solver's complete state ([`sph::checkpoint`]), everything of the run that
+//! A checkpoint holds, besides the solver's complete state ([`sph::checkpoint`] for the updated-Lagrangian
+//! solver, [`sph::total_lagrangian::checkpoint`] for the total-Lagrangian one), everything of the run that
 //! determines its later outputs: the history and probe rows taken so far, the snapshot list of snapshots.pvd,
 //! the 2D field frames kept for the figures, the tooth profiles taken, the peak von Mises stress (value, time,
 //! place), the next output times (history, snapshot, profile, checkpoint), the checkpoint interval, whether
@@ -18,7 +19,7 @@
 use crate::output::Table;
 use crate::run::{FieldFrame, Profile, Recorder, RunState};
 use crate::{AppError, AppResult};
-use sph::checkpoint::{ByteReader, ByteWriter, CheckpointError, SolverCheckpoint};
+use sph::checkpoint::{ByteReader, ByteWriter, CheckpointError};
 use std::path::Path;
 
 /// Version of the checkpoint format.
@@ -129,11 +130,12 @@ fn read_provenance(r: &mut ByteReader<'_>) -> Result<Provenance, CheckpointError
 }
 
 /// The bytes of a checkpoint of the run state `st` with provenance `provenance` (which replaces
-/// `st.provenance`) and the solver state `solver`.
+/// `st.provenance`) and the solver state `solver` (the bytes of the solver's own checkpoint format:
+/// [`sph::checkpoint::SolverCheckpoint`] or [`sph::total_lagrangian::checkpoint::TlCheckpoint`]).
 pub(crate) fn encode<const D: usize>(
     st: &RunState<D>,
     provenance: &Provenance,
-    solver: &SolverCheckpoint<D>,
+    solver: &[u8],
     fingerprint: u64,
     kernel: &str,
 ) -> Vec<u8> {
@@ -180,18 +182,19 @@ pub(crate) fn encode<const D: usize>(
     w.f64(rec.peak.0);
     w.f64(rec.peak.1);
     w.vector(&rec.peak.2);
-    w.bytes(&solver.to_bytes());
+    w.bytes(solver);
     w.finish_with_checksum()
 }
 
 /// Reads a checkpoint for a run of dimension `D` with this kernel and case `fingerprint`; `path` names the
-/// file in messages. Every refusal is [`AppError::BadInput`] and says why.
-pub(crate) fn decode<const D: usize>(
-    bytes: &[u8],
+/// file in messages. Every refusal is [`AppError::BadInput`] and says why. Returns the run state and the bytes of
+/// the solver's checkpoint, which the solver reads.
+pub(crate) fn decode<'a, const D: usize>(
+    bytes: &'a [u8],
     path: &Path,
     fingerprint: u64,
     kernel: &str,
-) -> AppResult<(RunState<D>, SolverCheckpoint<D>)> {
+) -> AppResult<(RunState<D>, &'a [u8])> {
     let at = path.display();
     let refuse = |m: String| AppError::bad_input(format!("{at}: {m}"));
     let corrupt = |e: CheckpointError| refuse(format!("{e}; rerun the case"));
@@ -232,8 +235,7 @@ pub(crate) fn decode<const D: usize>(
     if !r.is_at_end() {
         return Err(refuse("bytes left after the end; rerun the case".into()));
     }
-    let solver = SolverCheckpoint::<D>::from_bytes(solver_bytes).map_err(corrupt)?;
-    Ok((state, solver))
+    Ok((state, solver_bytes))
 }
 
 fn read_state<const D: usize>(r: &mut ByteReader<'_>) -> Result<RunState<D>, CheckpointError> {

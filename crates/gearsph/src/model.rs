@@ -7,7 +7,9 @@ use crate::case::{
 };
 use crate::{AppError, AppResult};
 use sph::equations::artificial_stress::ArtificialStress;
+use sph::equations::penalty::PenaltySettings;
 use sph::equations::viscosity::ArtificialViscosity;
+use sph::total_lagrangian::TlSettings;
 use sph::{BodySetup, ElasticMaterial, SolverSettings, StressState, Vector};
 
 /// The gear pair of a model: geometry, placement and the driven flank line for the tooth-profile stress.
@@ -32,6 +34,9 @@ pub struct Model<const D: usize> {
     pub bodies: Vec<BodySetup<D>>,
     /// Numerical settings.
     pub settings: SolverSettings,
+    /// The total-Lagrangian settings when the case's formulation is `"total_lagrangian"` (`None`: the
+    /// updated-Lagrangian solver).
+    pub total_lagrangian: Option<TlSettings>,
     /// Probes: name and position.
     pub probes: Vec<(String, Vector<D>)>,
     /// The gear pair, for gear cases.
@@ -58,19 +63,36 @@ fn material(case: &Case, name: &str, key: &str) -> AppResult<ElasticMaterial> {
     })
 }
 
-/// Converts the case's numerical options into solver settings; refuses options this version does not have.
+/// The penalty contact of a case (`solver.penalty`); the modulus is filled in by the solvers from the bodies.
+pub fn penalty_settings(case: &Case) -> PenaltySettings {
+    let pc = &case.solver.penalty;
+    PenaltySettings {
+        stiffness_scale: pc.stiffness_scale,
+        damping: pc.damping,
+        distance: pc.distance,
+        modulus: 0.0,
+    }
+}
+
+/// The total-Lagrangian settings of a case, `None` for the updated-Lagrangian formulation. The TL solver's
+/// contact is always the penalty contact (a validated case with `formulation = "total_lagrangian"` has
+/// `contact = "penalty"`).
+pub fn total_lagrangian_settings(case: &Case) -> Option<TlSettings> {
+    (case.solver.formulation == Formulation::TotalLagrangian).then(|| TlSettings {
+        hourglass: case.solver.hourglass,
+        contact: penalty_settings(case),
+    })
+}
+
+/// Converts the case's numerical options into solver settings. `penalty` is set for the updated-Lagrangian
+/// formulation with `contact = "penalty"`; the total-Lagrangian solver takes its contact from
+/// [`total_lagrangian_settings`] and gets `penalty: None` here.
 pub fn solver_settings(case: &Case, dim: usize) -> AppResult<SolverSettings> {
     let s = &case.solver;
-    if s.formulation == Formulation::TotalLagrangian {
+    if s.formulation == Formulation::TotalLagrangian && s.contact != ContactModel::Penalty {
         return Err(AppError::bad_input(
-            "solver.formulation = \"total_lagrangian\": not yet available from case files (the library's \
-             sph::total_lagrangian has it); allowed: \"updated_lagrangian\"",
-        ));
-    }
-    if s.contact == ContactModel::Penalty {
-        return Err(AppError::bad_input(
-            "solver.contact = \"penalty\": not yet available from case files (the library's \
-             sph::equations::penalty has it); allowed: \"kernel_radius\"",
+            "solver.formulation = \"total_lagrangian\" with solver.contact = \"kernel_radius\": the \
+             total-Lagrangian formulation's contact is \"penalty\"; set solver.contact = \"penalty\"",
         ));
     }
     let d = &case.discretization;
@@ -97,7 +119,9 @@ pub fn solver_settings(case: &Case, dim: usize) -> AppResult<SolverSettings> {
             exponent: a.exponent,
         }),
         neighbour_skin: 0.2,
-        penalty: None,
+        penalty: (s.formulation == Formulation::UpdatedLagrangian
+            && s.contact == ContactModel::Penalty)
+            .then(|| penalty_settings(case)),
     })
 }
 
@@ -114,8 +138,18 @@ pub fn build<const D: usize>(case: &Case) -> AppResult<Model<D>> {
     if let Some(gp) = &case.gear_pair {
         let (mut driver, driven, gm) = gear_bodies::<D>(case, gp)?;
         let rb1 = gm.pair.driver().base_radius();
-        let touch =
-            touching_rotation(&driver, &driven, &settings, gm.placement.driver.centre, rb1)?;
+        let touch_at = match case.solver.contact {
+            ContactModel::KernelRadius => Touch::KernelRadius,
+            ContactModel::Penalty => Touch::Distance(case.solver.penalty.distance * dx),
+        };
+        let touch = touching_rotation(
+            &driver,
+            &driven,
+            &settings,
+            touch_at,
+            gm.placement.driver.centre,
+            rb1,
+        )?;
         // The placement's own gap is in the outline; at the particle level the flanks are put exactly in touch
         // and then opened by the case's gap along the line of action.
         let turn = touch - gm.placement.driver_spin * gp.initial_gap / rb1;
@@ -145,6 +179,7 @@ pub fn build<const D: usize>(case: &Case) -> AppResult<Model<D>> {
     Ok(Model {
         bodies,
         settings,
+        total_lagrangian: total_lagrangian_settings(case),
         probes,
         gear: gear_model,
     })
@@ -377,9 +412,19 @@ fn rotate_body<const D: usize>(body: &mut BodySetup<D>, centre: [f64; 2], angle:
     }
 }
 
+/// When two particles of different bodies are in contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Touch {
+    /// The kernel-radius contact (eq. 13): the surface gap is below the contact radius.
+    KernelRadius,
+    /// The penalty contact: the particle centres are closer than this distance, m.
+    Distance(f64),
+}
+
 /// The rotation of the driver (counter-clockwise, about its centre) at which its particles exactly touch the
-/// driven gear's by the solver's own contact criterion (surface gap equal to the contact radius for the closest
-/// pair, none below it).
+/// driven gear's by the solver's own contact criterion `touch` (for the kernel radius: surface gap equal to
+/// the contact radius for the closest pair, none below it; for the penalty contact: the closest pair of
+/// particle centres at the contact distance).
 ///
 /// Lattice-sampled flanks are rough at the scale of dx, so the outline's touching position leaves the particle
 /// surfaces overlapping or apart by a fraction of dx; this puts them in touch, so that contact begins when the
@@ -388,12 +433,17 @@ fn touching_rotation<const D: usize>(
     driver: &BodySetup<D>,
     driven: &BodySetup<D>,
     settings: &SolverSettings,
+    touch: Touch,
     centre: [f64; 2],
     base_radius: f64,
 ) -> AppResult<f64> {
     use sph::equations::pair::surface_gap;
+    let kernel_radius_settings = SolverSettings {
+        penalty: None,
+        ..settings.clone()
+    };
     let solver = sph::Solver::<sph::CubicSpline, D>::new(
-        settings.clone(),
+        kernel_radius_settings,
         vec![driver.clone(), driven.clone()],
     )
     .map_err(|e| AppError::bad_input(e.to_string()))?;
@@ -429,17 +479,21 @@ fn touching_rotation<const D: usize>(
         out[1] = oy + s * (v[0] - ox) + c * (v[1] - oy);
         out
     };
-    // Smallest margin (surface gap minus the contact radius) over pairs within the kernel support.
+    // Smallest margin (surface gap minus the contact radius, or distance minus the contact distance) over pairs
+    // within the kernel support.
     let margin = |angle: f64| -> f64 {
         pairs
             .iter()
             .filter_map(|&(i, j)| {
                 let xi = turned(&p.position[i], angle, true);
                 let x_ij = xi - p.position[j];
-                (x_ij.norm() < support).then(|| {
-                    let ni = turned(&p.normal[i], angle, false);
-                    surface_gap(&x_ij, &ni, &p.normal[j], p.depth[i], p.depth[j])
-                        - radii.contact_cutoff
+                (x_ij.norm() < support).then(|| match touch {
+                    Touch::KernelRadius => {
+                        let ni = turned(&p.normal[i], angle, false);
+                        surface_gap(&x_ij, &ni, &p.normal[j], p.depth[i], p.depth[j])
+                            - radii.contact_cutoff
+                    }
+                    Touch::Distance(d) => x_ij.norm() - d,
                 })
             })
             .fold(f64::INFINITY, f64::min)

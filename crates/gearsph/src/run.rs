@@ -1,16 +1,20 @@
 //! The run loop: builds the model, steps the solver, writes history, probes, snapshots, tooth profiles,
 //! the summary and the figures (DESIGN.md, "Outputs").
 
-use crate::case::{Case, Dimension, KernelChoice};
+use crate::case::{Case, ContactModel, Dimension, Formulation, KernelChoice};
 use crate::checkpoint::{self as ckpt, Provenance, Segment};
 use crate::model::{self, GearModel, Model};
 use crate::output::{prepare_dir, write_atomic, Table};
 use crate::vtk::{write_pvd, write_vtu, Field, FieldData};
 use crate::{AppError, AppResult};
 use serde_json::json;
+use sph::checkpoint::{CheckpointError, SolverCheckpoint};
 use sph::diagnostics::{body_stats, contact_width, min_interbody_distance, von_mises_field};
 use sph::interpolate::interpolate;
 use sph::neighbours::CellGrid;
+use sph::particles::Particles;
+use sph::total_lagrangian::checkpoint::TlCheckpoint;
+use sph::total_lagrangian::TotalLagrangianSolver;
 use sph::{CubicSpline, Kernel, Simulation, Solver, SphError, Vector, WendlandC2};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -84,8 +88,10 @@ pub struct RunControl {
     pub fault: Option<Fault>,
 }
 
-/// A fault injected into a run through [`sph::Solver::particles_mut`], to exercise the failure path.
-/// `particle` is the index in the model's order (as failure messages give it).
+/// A fault injected into a run through the solver's `particles_mut`, to exercise the failure path.
+/// `particle` is the index in the model's order (as failure messages give it). The total-Lagrangian solver
+/// computes its stress from the deformation gradient at every step, so `NanStress` only spoils that step's
+/// outputs there; `Displace` acts on both formulations.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Fault {
     /// Sets sigma_xx of `particle` to NaN just before step `step + 1` is taken (after `step` steps).
@@ -171,7 +177,7 @@ pub fn resume_case(
     dispatch(case, opts, control, Some(checkpoint))
 }
 
-/// Dimension and kernel are chosen here, once.
+/// Dimension, kernel and formulation are chosen here, once.
 fn dispatch(
     case: &Case,
     opts: &RunOptions,
@@ -180,16 +186,32 @@ fn dispatch(
 ) -> AppResult<RunResult> {
     match (case.domain.dimension, case.discretization.kernel) {
         (Dimension::Two, KernelChoice::CubicSpline) => {
-            run_model::<CubicSpline, 2>(case, opts, control, checkpoint)
+            run_formulation::<CubicSpline, 2>(case, opts, control, checkpoint)
         }
         (Dimension::Two, KernelChoice::WendlandC2) => {
-            run_model::<WendlandC2, 2>(case, opts, control, checkpoint)
+            run_formulation::<WendlandC2, 2>(case, opts, control, checkpoint)
         }
         (Dimension::Three, KernelChoice::CubicSpline) => {
-            run_model::<CubicSpline, 3>(case, opts, control, checkpoint)
+            run_formulation::<CubicSpline, 3>(case, opts, control, checkpoint)
         }
         (Dimension::Three, KernelChoice::WendlandC2) => {
-            run_model::<WendlandC2, 3>(case, opts, control, checkpoint)
+            run_formulation::<WendlandC2, 3>(case, opts, control, checkpoint)
+        }
+    }
+}
+
+fn run_formulation<K: Kernel, const D: usize>(
+    case: &Case,
+    opts: &RunOptions,
+    control: &RunControl,
+    checkpoint: Option<&[u8]>,
+) -> AppResult<RunResult> {
+    match case.solver.formulation {
+        Formulation::UpdatedLagrangian => {
+            run_model::<Solver<K, D>, D>(case, opts, control, checkpoint)
+        }
+        Formulation::TotalLagrangian => {
+            run_model::<TotalLagrangianSolver<K, D>, D>(case, opts, control, checkpoint)
         }
     }
 }
@@ -197,22 +219,118 @@ fn dispatch(
 /// A short description of a model and its cost, for `gearsph check`.
 pub fn describe_case(case: &Case) -> AppResult<String> {
     match (case.domain.dimension, case.discretization.kernel) {
-        (Dimension::Two, KernelChoice::CubicSpline) => describe::<CubicSpline, 2>(case),
-        (Dimension::Two, KernelChoice::WendlandC2) => describe::<WendlandC2, 2>(case),
-        (Dimension::Three, KernelChoice::CubicSpline) => describe::<CubicSpline, 3>(case),
-        (Dimension::Three, KernelChoice::WendlandC2) => describe::<WendlandC2, 3>(case),
+        (Dimension::Two, KernelChoice::CubicSpline) => describe_formulation::<CubicSpline, 2>(case),
+        (Dimension::Two, KernelChoice::WendlandC2) => describe_formulation::<WendlandC2, 2>(case),
+        (Dimension::Three, KernelChoice::CubicSpline) => {
+            describe_formulation::<CubicSpline, 3>(case)
+        }
+        (Dimension::Three, KernelChoice::WendlandC2) => describe_formulation::<WendlandC2, 3>(case),
     }
 }
 
-fn build_solver<K: Kernel, const D: usize>(case: &Case) -> AppResult<(Model<D>, Solver<K, D>)> {
+fn describe_formulation<K: Kernel, const D: usize>(case: &Case) -> AppResult<String> {
+    match case.solver.formulation {
+        Formulation::UpdatedLagrangian => describe::<Solver<K, D>, D>(case),
+        Formulation::TotalLagrangian => describe::<TotalLagrangianSolver<K, D>, D>(case),
+    }
+}
+
+/// What the run loop needs of a solver besides [`Simulation`]: building it from a model, its complete state
+/// (checkpoints, resume, recomputing the last good state after a failure) and the particles, for injected
+/// faults. Implemented by the updated-Lagrangian [`Solver`] and the [`TotalLagrangianSolver`].
+pub trait RunSolver<const D: usize>: Simulation<D> + Sized {
+    /// The solver's complete state at a step boundary.
+    type State: Clone;
+    /// The case-file name of the formulation (`solver.formulation`).
+    const FORMULATION: &'static str;
+    /// The solver for `model`.
+    fn build(model: &Model<D>) -> Result<Self, SphError>;
+    /// The state at the current step boundary.
+    fn save(&self) -> Self::State;
+    /// The step count of a saved state.
+    fn saved_step(state: &Self::State) -> u64;
+    /// Puts the solver into a saved state (of a solver built from the same model).
+    fn load(&mut self, state: Self::State) -> Result<(), CheckpointError>;
+    /// A saved state in the solver's byte format.
+    fn state_to_bytes(state: &Self::State) -> Vec<u8>;
+    /// Reads a saved state written by [`RunSolver::state_to_bytes`].
+    fn state_from_bytes(bytes: &[u8]) -> Result<Self::State, CheckpointError>;
+    /// Mutable access to the particles (fault injection).
+    fn particles_mut(&mut self) -> &mut Particles<D>;
+}
+
+impl<K: Kernel, const D: usize> RunSolver<D> for Solver<K, D> {
+    type State = SolverCheckpoint<D>;
+    const FORMULATION: &'static str = "updated_lagrangian";
+    fn build(model: &Model<D>) -> Result<Self, SphError> {
+        Solver::new(model.settings.clone(), model.bodies.clone())
+    }
+    fn save(&self) -> Self::State {
+        self.checkpoint()
+    }
+    fn saved_step(state: &Self::State) -> u64 {
+        state.step
+    }
+    fn load(&mut self, state: Self::State) -> Result<(), CheckpointError> {
+        self.restore(state)
+    }
+    fn state_to_bytes(state: &Self::State) -> Vec<u8> {
+        state.to_bytes()
+    }
+    fn state_from_bytes(bytes: &[u8]) -> Result<Self::State, CheckpointError> {
+        SolverCheckpoint::from_bytes(bytes)
+    }
+    fn particles_mut(&mut self) -> &mut Particles<D> {
+        Solver::particles_mut(self)
+    }
+}
+
+impl<K: Kernel, const D: usize> RunSolver<D> for TotalLagrangianSolver<K, D> {
+    type State = TlCheckpoint<D>;
+    const FORMULATION: &'static str = "total_lagrangian";
+    fn build(model: &Model<D>) -> Result<Self, SphError> {
+        TotalLagrangianSolver::new(
+            model.settings.clone(),
+            model.bodies.clone(),
+            model.total_lagrangian.unwrap_or_default(),
+        )
+    }
+    fn save(&self) -> Self::State {
+        self.checkpoint()
+    }
+    fn saved_step(state: &Self::State) -> u64 {
+        state.step
+    }
+    fn load(&mut self, state: Self::State) -> Result<(), CheckpointError> {
+        self.restore(state)
+    }
+    fn state_to_bytes(state: &Self::State) -> Vec<u8> {
+        state.to_bytes()
+    }
+    fn state_from_bytes(bytes: &[u8]) -> Result<Self::State, CheckpointError> {
+        TlCheckpoint::from_bytes(bytes)
+    }
+    fn particles_mut(&mut self) -> &mut Particles<D> {
+        TotalLagrangianSolver::particles_mut(self)
+    }
+}
+
+/// The case-file name of the contact between bodies (`solver.contact`).
+fn contact_name(case: &Case) -> &'static str {
+    match case.solver.contact {
+        ContactModel::KernelRadius => "kernel_radius",
+        ContactModel::Penalty => "penalty",
+    }
+}
+
+fn build_solver<S: RunSolver<D>, const D: usize>(case: &Case) -> AppResult<(Model<D>, S)> {
     let model = model::build::<D>(case)?;
-    let solver = Solver::<K, D>::new(model.settings.clone(), model.bodies.clone())
-        .map_err(|e| AppError::bad_input(e.to_string()))?;
+    let solver = S::build(&model).map_err(|e| AppError::bad_input(e.to_string()))?;
     Ok((model, solver))
 }
 
-fn describe<K: Kernel, const D: usize>(case: &Case) -> AppResult<String> {
-    let (model, solver) = build_solver::<K, D>(case)?;
+fn describe<S: RunSolver<D>, const D: usize>(case: &Case) -> AppResult<String> {
+    let (model, solver) = build_solver::<S, D>(case)?;
     let mut s = String::new();
     s.push_str(&format!(
         "case: {}\n",
@@ -224,8 +342,13 @@ fn describe<K: Kernel, const D: usize>(case: &Case) -> AppResult<String> {
     ));
     s.push_str(&format!(
         "dimension: {D}, kernel: {}, spacing: {:.4} mm\n",
-        K::NAME,
+        <S::Kernel as Kernel>::NAME,
         case.discretization.spacing * 1e3
+    ));
+    s.push_str(&format!(
+        "formulation: {}, contact: {}\n",
+        S::FORMULATION,
+        contact_name(case)
     ));
     for (b, setup) in model.bodies.iter().enumerate() {
         let fixed = setup.fixed.iter().filter(|&&f| f).count();
@@ -594,7 +717,7 @@ struct Failure {
     recompute_to: Option<u64>,
 }
 
-fn run_model<K: Kernel, const D: usize>(
+fn run_model<S: RunSolver<D>, const D: usize>(
     case: &Case,
     opts: &RunOptions,
     control: &RunControl,
@@ -610,7 +733,8 @@ fn run_model<K: Kernel, const D: usize>(
             )));
         }
     }
-    let (model, mut solver) = build_solver::<K, D>(case)?;
+    let (model, mut solver) = build_solver::<S, D>(case)?;
+    let kernel_name = <S::Kernel as Kernel>::NAME;
     let dir = &opts.out_dir;
     let fingerprint = ckpt::case_fingerprint(case);
     let names: Vec<String> = model.bodies.iter().map(|b| b.name.clone()).collect();
@@ -650,9 +774,12 @@ fn run_model<K: Kernel, const D: usize>(
         }
         Some(bytes) => {
             let path = dir.join(CHECKPOINT_FILE);
-            let (mut state, saved) = ckpt::decode::<D>(bytes, &path, fingerprint, K::NAME)?;
+            let (mut state, saved) = ckpt::decode::<D>(bytes, &path, fingerprint, kernel_name)?;
+            let saved = S::state_from_bytes(saved).map_err(|e| {
+                AppError::bad_input(format!("{}: {e}; rerun the case", path.display()))
+            })?;
             solver
-                .restore(saved)
+                .load(saved)
                 .map_err(|e| AppError::bad_input(format!("{}: {e}", path.display())))?;
             state.provenance.resumed.push(Segment {
                 command_line: opts.command_line.clone(),
@@ -678,7 +805,7 @@ fn run_model<K: Kernel, const D: usize>(
     let search = BODY_DISTANCE_SEARCH_SPACINGS * dx;
     // On resuming, the outputs of the checkpoint's step boundary were recorded before it was written.
     let mut skip_record = resumed;
-    let mut last_good = solver.checkpoint();
+    let mut last_good = solver.save();
     let first_step = solver.step_count();
     // Each output is taken at the first step at or after its time; the dt is not shortened to hit it exactly.
     let outcome = loop {
@@ -742,9 +869,10 @@ fn run_model<K: Kernel, const D: usize>(
         if stop {
             break Outcome::Interrupted;
         }
-        if solver.step_count() % LAST_GOOD_EVERY_STEPS == 0 && solver.step_count() != last_good.step
+        if solver.step_count() % LAST_GOOD_EVERY_STEPS == 0
+            && solver.step_count() != S::saved_step(&last_good)
         {
-            last_good = solver.checkpoint();
+            last_good = solver.save();
         }
         if let Some(Fault::NanStress { step, particle }) = control.fault {
             if solver.step_count() == step {
@@ -828,7 +956,9 @@ fn run_model<K: Kernel, const D: usize>(
         "status": status,
         "title": case.title,
         "dimension": D,
-        "kernel": K::NAME,
+        "kernel": kernel_name,
+        "formulation": S::FORMULATION,
+        "contact": contact_name(case),
         "spacing_m": case.discretization.spacing,
         "particles": n,
         "steps": steps,
@@ -932,19 +1062,19 @@ fn provenance_now<const D: usize>(st: &RunState<D>, segment: &Instant) -> Proven
 }
 
 /// Writes `checkpoint.bin` atomically: the run state, its provenance as of now, and the solver's state.
-fn write_checkpoint<K: Kernel, const D: usize>(
+fn write_checkpoint<S: RunSolver<D>, const D: usize>(
     st: &RunState<D>,
     segment: &Instant,
-    solver: &Solver<K, D>,
+    solver: &S,
     fingerprint: u64,
     dir: &Path,
 ) -> AppResult<()> {
     let bytes = ckpt::encode(
         st,
         &provenance_now(st, segment),
-        &solver.checkpoint(),
+        &S::state_to_bytes(&solver.save()),
         fingerprint,
-        K::NAME,
+        <S::Kernel as Kernel>::NAME,
     );
     write_atomic(&dir.join(CHECKPOINT_FILE), &bytes)
 }
@@ -1017,10 +1147,7 @@ fn clean_for_resume(dir: &Path, pvd_len: usize) -> AppResult<()> {
 }
 
 /// The storage index of the particle with model index `particle`.
-fn storage_index<K: Kernel, const D: usize>(
-    solver: &Solver<K, D>,
-    particle: usize,
-) -> AppResult<usize> {
+fn storage_index<const D: usize>(solver: &impl Simulation<D>, particle: usize) -> AppResult<usize> {
     solver
         .particles()
         .original_index
@@ -1037,12 +1164,12 @@ fn storage_index<K: Kernel, const D: usize>(
 /// Puts the solver back into its state after `good_step` steps: restores the in-memory copy `last_good`
 /// (taken at most [`LAST_GOOD_EVERY_STEPS`] steps before) and takes the steps after it again. The solver is
 /// deterministic, so this is the state it had.
-fn recompute_last_good<K: Kernel, const D: usize>(
-    solver: &mut Solver<K, D>,
-    last_good: sph::checkpoint::SolverCheckpoint<D>,
+fn recompute_last_good<S: RunSolver<D>, const D: usize>(
+    solver: &mut S,
+    last_good: S::State,
     good_step: u64,
 ) -> Result<(), String> {
-    solver.restore(last_good).map_err(|e| e.to_string())?;
+    solver.load(last_good).map_err(|e| e.to_string())?;
     while solver.step_count() < good_step {
         solver.step().map_err(|e| e.to_string())?;
     }

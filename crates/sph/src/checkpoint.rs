@@ -180,7 +180,7 @@ pub struct ByteReader<'a> {
     pos: usize,
 }
 
-type ReadResult<T> = Result<T, CheckpointError>;
+pub(crate) type ReadResult<T> = Result<T, CheckpointError>;
 
 impl<'a> ByteReader<'a> {
     /// Reads `data` from the start.
@@ -471,7 +471,7 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
     }
 }
 
-fn write_settings(w: &mut ByteWriter, s: &SolverSettings) {
+pub(crate) fn write_settings(w: &mut ByteWriter, s: &SolverSettings) {
     w.f64(s.spacing);
     w.f64(s.smoothing_ratio);
     w.f64(s.contact_radius);
@@ -504,7 +504,7 @@ fn write_settings(w: &mut ByteWriter, s: &SolverSettings) {
     }
 }
 
-fn read_settings(r: &mut ByteReader<'_>) -> ReadResult<SolverSettings> {
+pub(crate) fn read_settings(r: &mut ByteReader<'_>) -> ReadResult<SolverSettings> {
     let spacing = r.f64()?;
     let smoothing_ratio = r.f64()?;
     let contact_radius = r.f64()?;
@@ -562,6 +562,114 @@ fn read_settings(r: &mut ByteReader<'_>) -> ReadResult<SolverSettings> {
     })
 }
 
+/// Writes every particle field: the count, then each field as a run (see the module documentation).
+pub(crate) fn write_particles<const D: usize>(w: &mut ByteWriter, p: &Particles<D>) {
+    w.count(p.len());
+    w.vectors(&p.position);
+    w.vectors(&p.velocity);
+    w.f64s(&p.mass);
+    w.f64s(&p.density);
+    w.matrices(&p.stress);
+    w.f64s(&p.stress_zz);
+    w.count(p.body.len());
+    for &b in &p.body {
+        w.u16(b);
+    }
+    w.count(p.fixed.len());
+    for &f in &p.fixed {
+        w.bool(f);
+    }
+    w.f64s(&p.depth);
+    w.vectors(&p.normal);
+    w.count(p.original_index.len());
+    for &k in &p.original_index {
+        w.u32(k);
+    }
+}
+
+/// Reads the particle fields written by [`write_particles`].
+pub(crate) fn read_particles<const D: usize>(r: &mut ByteReader<'_>) -> ReadResult<Particles<D>> {
+    let n = r.count(1)?;
+    let position = r.vectors()?;
+    let velocity = r.vectors()?;
+    let mass = r.f64s()?;
+    let density = r.f64s()?;
+    let stress = r.matrices()?;
+    let stress_zz = r.f64s()?;
+    let nb = r.count(2)?;
+    let body = (0..nb).map(|_| r.u16()).collect::<ReadResult<Vec<_>>>()?;
+    let nf = r.count(1)?;
+    let fixed = (0..nf).map(|_| r.bool()).collect::<ReadResult<Vec<_>>>()?;
+    let depth = r.f64s()?;
+    let normal = r.vectors()?;
+    let no = r.count(4)?;
+    let original_index = (0..no).map(|_| r.u32()).collect::<ReadResult<Vec<_>>>()?;
+    let particles = Particles {
+        position,
+        velocity,
+        mass,
+        density,
+        stress,
+        stress_zz,
+        body,
+        fixed,
+        depth,
+        normal,
+        original_index,
+    };
+    if particles.len() != n {
+        return Err(CheckpointError::Corrupt(format!(
+            "{} positions for {n} particles",
+            particles.len()
+        )));
+    }
+    Ok(particles)
+}
+
+/// Checks that the particle fields of a checkpoint fit a model of `n` particles and have the model's bodies,
+/// held particles, masses and particle order (`own`).
+pub(crate) fn check_particles<const D: usize>(
+    p: &Particles<D>,
+    own: &Particles<D>,
+) -> Result<(), CheckpointError> {
+    let n = own.len();
+    let lens = [
+        ("particles", p.len()),
+        ("velocities", p.velocity.len()),
+        ("masses", p.mass.len()),
+        ("densities", p.density.len()),
+        ("stresses", p.stress.len()),
+        ("sigma_zz values", p.stress_zz.len()),
+        ("body ids", p.body.len()),
+        ("fixed flags", p.fixed.len()),
+        ("depths", p.depth.len()),
+        ("normals", p.normal.len()),
+        ("original indices", p.original_index.len()),
+    ];
+    for (what, len) in lens {
+        if len != n {
+            return Err(CheckpointError::Mismatch(format!(
+                "{len} {what} for a model of {n} particles"
+            )));
+        }
+    }
+    let same_mass = p
+        .mass
+        .iter()
+        .zip(&own.mass)
+        .all(|(a, b)| a.to_bits() == b.to_bits());
+    if p.body != own.body
+        || p.fixed != own.fixed
+        || p.original_index != own.original_index
+        || !same_mass
+    {
+        return Err(CheckpointError::Mismatch(
+            "the bodies, held particles, masses or particle order differ from the model's".into(),
+        ));
+    }
+    Ok(())
+}
+
 impl<const D: usize> SolverCheckpoint<D> {
     /// The checkpoint in the byte format of the module documentation.
     pub fn to_bytes(&self) -> Vec<u8> {
@@ -571,28 +679,7 @@ impl<const D: usize> SolverCheckpoint<D> {
         w.u32(D as u32);
         w.str(&self.kernel);
         write_settings(&mut w, &self.settings);
-        let p = &self.particles;
-        w.count(p.len());
-        w.vectors(&p.position);
-        w.vectors(&p.velocity);
-        w.f64s(&p.mass);
-        w.f64s(&p.density);
-        w.matrices(&p.stress);
-        w.f64s(&p.stress_zz);
-        w.count(p.body.len());
-        for &b in &p.body {
-            w.u16(b);
-        }
-        w.count(p.fixed.len());
-        for &f in &p.fixed {
-            w.bool(f);
-        }
-        w.f64s(&p.depth);
-        w.vectors(&p.normal);
-        w.count(p.original_index.len());
-        for &k in &p.original_index {
-            w.u32(k);
-        }
+        write_particles(&mut w, &self.particles);
         w.vectors(&self.list_positions);
         w.f64(self.neighbour_radius);
         w.count(self.kinematics.len());
@@ -635,21 +722,7 @@ impl<const D: usize> SolverCheckpoint<D> {
         }
         let kernel = r.str()?;
         let settings = read_settings(&mut r)?;
-        let n = r.count(1)?;
-        let position = r.vectors()?;
-        let velocity = r.vectors()?;
-        let mass = r.f64s()?;
-        let density = r.f64s()?;
-        let stress = r.matrices()?;
-        let stress_zz = r.f64s()?;
-        let nb = r.count(2)?;
-        let body = (0..nb).map(|_| r.u16()).collect::<ReadResult<Vec<_>>>()?;
-        let nf = r.count(1)?;
-        let fixed = (0..nf).map(|_| r.bool()).collect::<ReadResult<Vec<_>>>()?;
-        let depth = r.f64s()?;
-        let normal = r.vectors()?;
-        let no = r.count(4)?;
-        let original_index = (0..no).map(|_| r.u32()).collect::<ReadResult<Vec<_>>>()?;
+        let particles = read_particles(&mut r)?;
         let list_positions = r.vectors()?;
         let neighbour_radius = r.f64()?;
         let nk = r.count(8 * (2 * D * D + 1))?;
@@ -678,25 +751,6 @@ impl<const D: usize> SolverCheckpoint<D> {
         let dt_floor = r.f64()?;
         if !r.is_at_end() {
             return Err(corrupt("bytes left after the end".into()));
-        }
-        let particles = Particles {
-            position,
-            velocity,
-            mass,
-            density,
-            stress,
-            stress_zz,
-            body,
-            fixed,
-            depth,
-            normal,
-            original_index,
-        };
-        if particles.len() != n {
-            return Err(corrupt(format!(
-                "{} positions for {n} particles",
-                particles.len()
-            )));
         }
         Ok(SolverCheckpoint {
             kernel,

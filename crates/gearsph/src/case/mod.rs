@@ -189,6 +189,21 @@ pub struct ArtificialStress {
     pub exponent: f64,
 }
 
+/// Penalty contact between bodies (`solver.contact = "penalty"`, and always with the total-Lagrangian
+/// formulation): a spring and dashpot on every pair of particles of different bodies closer than
+/// `distance * dx` (docs/total-lagrangian.md, "Penalty contact").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PenaltyContact {
+    /// `stiffness_scale`: pair stiffness in units of `(lambda + 2 mu) dx^(D-2)`, > 0. Default 1.0 (as stiff as
+    /// the bulk across one particle layer).
+    pub stiffness_scale: f64,
+    /// `damping`: fraction of critical damping of a contact pair, >= 0. Default 1.0.
+    pub damping: f64,
+    /// `distance`: contact distance in dx, > 0. Default 1.0 (the particle surfaces, dx/2 outside the centres,
+    /// touch).
+    pub distance: f64,
+}
+
 /// `[solver]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverSettings {
@@ -209,6 +224,11 @@ pub struct SolverSettings {
     /// `artificial_stress`: an inline table, `true` for the defaults, or `false` to disable (`None`).
     /// Default {epsilon 0.3, exponent 4}.
     pub artificial_stress: Option<ArtificialStress>,
+    /// `hourglass`: hourglass-control coefficient of the total-Lagrangian formulation (Ganzenmueller 2015),
+    /// >= 0 (0: off); ignored by the updated-Lagrangian one. Default 1.0.
+    pub hourglass: f64,
+    /// `penalty`: an inline table, keys default individually. Default {1.0, 1.0, 1.0}.
+    pub penalty: PenaltyContact,
 }
 
 /// `[output]`.
@@ -527,6 +547,12 @@ impl Case {
                     epsilon: 0.3,
                     exponent: 4.0,
                 }),
+                hourglass: 1.0,
+                penalty: PenaltyContact {
+                    stiffness_scale: 1.0,
+                    damping: 1.0,
+                    distance: 1.0,
+                },
             },
             output: OutputSettings {
                 dir: None,

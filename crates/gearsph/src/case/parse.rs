@@ -23,6 +23,8 @@ const SECTION_KEYS: &[(&str, &[&str])] = &[
             "stress_rate",
             "artificial_viscosity",
             "artificial_stress",
+            "hourglass",
+            "penalty",
         ],
     ),
     (
@@ -315,6 +317,21 @@ fn solver(p: &mut Vec<Problem>, t: &mut TableReader, d: &SolverSettings) -> Solv
         }
     };
 
+    let hourglass = t.number_or(p, "hourglass", d.hourglass);
+    let pc = d.penalty;
+    let penalty = match t.table(p, "penalty") {
+        Ok(Some(mut a)) => {
+            let v = PenaltyContact {
+                stiffness_scale: a.number_or(p, "stiffness_scale", pc.stiffness_scale),
+                damping: a.number_or(p, "damping", pc.damping),
+                distance: a.number_or(p, "distance", pc.distance),
+            };
+            a.finish(p, &|_| None);
+            v
+        }
+        _ => pc,
+    };
+
     SolverSettings {
         end_time,
         cfl,
@@ -324,6 +341,8 @@ fn solver(p: &mut Vec<Problem>, t: &mut TableReader, d: &SolverSettings) -> Solv
         stress_rate,
         artificial_viscosity,
         artificial_stress,
+        hourglass,
+        penalty,
     }
 }
 

@@ -160,6 +160,22 @@ pub(super) fn write(case: &Case, header_comment: &str) -> String {
         None => "false".to_string(),
     };
     o.key("artificial_stress", stress, "or false");
+    o.key(
+        "hourglass",
+        number(s.hourglass),
+        "total-Lagrangian hourglass control, 0: off",
+    );
+    let pc = &s.penalty;
+    o.key(
+        "penalty",
+        format!(
+            "{{ stiffness_scale = {}, damping = {}, distance = {} }}",
+            number(pc.stiffness_scale),
+            number(pc.damping),
+            number(pc.distance)
+        ),
+        "penalty contact; distance in dx",
+    );
 
     let out = &case.output;
     o.section("[output]");

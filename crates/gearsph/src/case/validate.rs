@@ -150,6 +150,31 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
             "dimensionless",
         );
     }
+    c.non_negative(
+        "solver.hourglass",
+        s.hourglass,
+        "dimensionless; 0 turns it off",
+    );
+    let pc = &s.penalty;
+    c.positive(
+        "solver.penalty.stiffness_scale",
+        pc.stiffness_scale,
+        "in units of (lambda + 2 mu) dx^(D-2)",
+    );
+    c.non_negative(
+        "solver.penalty.damping",
+        pc.damping,
+        "fraction of critical damping",
+    );
+    c.positive("solver.penalty.distance", pc.distance, "in dx");
+    if s.formulation == Formulation::TotalLagrangian && s.contact == ContactModel::KernelRadius {
+        c.problems.push(Problem::with_value(
+            "solver.contact",
+            "\"kernel_radius\"",
+            "the total-Lagrangian formulation (solver.formulation = \"total_lagrangian\") has no kernel sums \
+             between bodies; its contact is \"penalty\": set solver.contact = \"penalty\"",
+        ));
+    }
 
     let o = &case.output;
     c.positive("output.snapshot_interval", o.snapshot_interval, "s");

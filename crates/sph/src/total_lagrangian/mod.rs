@@ -19,6 +19,7 @@
 //!
 //! The TL solver has no interaction between bodies besides the penalty contact.
 
+pub mod checkpoint;
 pub mod deformation;
 pub mod forces;
 pub mod reference;
