@@ -239,13 +239,14 @@ fn gear_bodies<const D: usize>(
     let hold = (gp.hold_depth * dx).min(rim_depth);
     let with_key =
         |key: &'static str| move |e: gear::GearError| AppError::bad_input(format!("{key}: {e}"));
+    let layers = gp.surface_layers as usize;
     let p1 = pair
         .driver()
-        .particles(teeth, rim_depth, 0.0, dx, &placement.driver)
+        .particles_fitted(teeth, rim_depth, 0.0, dx, &placement.driver, layers)
         .map_err(with_key("gear_pair.driver"))?;
     let p2 = pair
         .driven()
-        .particles(teeth, rim_depth, hold, dx, &placement.driven)
+        .particles_fitted(teeth, rim_depth, hold, dx, &placement.driven, layers)
         .map_err(with_key("gear_pair.driven"))?;
     let omega = placement.driver_spin * gp.driver_angular_velocity();
     let centre = placement.driver.centre;

@@ -151,4 +151,7 @@ fn bad_input_exits_with_code_2() {
     assert_eq!(run(&["run", "--threads", "0"]), 2);
     assert!(!out.exists(), "nothing is written for bad input");
     assert_eq!(run(&["check"]), 0);
+    assert_eq!(run(&["check", "--set", "gear_pair.surface_layers=9"]), 2);
+    assert_eq!(run(&["check", "--set", "gear_pair.surface_layers=1.5"]), 2);
+    assert_eq!(run(&["check", "--set", "gear_pair.surface_layers=3"]), 0);
 }

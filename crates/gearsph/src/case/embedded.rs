@@ -11,7 +11,7 @@ pub struct EmbeddedCase {
     pub text: &'static str,
 }
 
-static CASES: [EmbeddedCase; 7] = [
+static CASES: [EmbeddedCase; 8] = [
     EmbeddedCase {
         name: "paper-60rpm",
         description: "Imin & Geni (2014), the paper's gear pair at 60 rpm (the default case)",
@@ -47,6 +47,11 @@ static CASES: [EmbeddedCase; 7] = [
         name: "wave-speed",
         description: "a bar struck by a short striker: P-wave front speed between two probes",
         text: include_str!("../../../../cases/wave-speed.toml"),
+    },
+    EmbeddedCase {
+        name: "rubber-rings",
+        description: "colliding rubber rings (Gray, Monaghan & Swift 2001): total-Lagrangian with penalty contact",
+        text: include_str!("../../../../cases/rubber-rings.toml"),
     },
 ];
 

@@ -372,6 +372,9 @@ pub struct GearPairSpec {
     pub rim: f64,
     /// `hold_depth`: depth of the held layer at the driven rim's inner boundary, in dx, > 0. Default 3.0.
     pub hold_depth: f64,
+    /// `surface_layers`: particle layers that follow the exact tooth outline (0: the plain square lattice of the
+    /// paper; see docs/gear.md, "Surface-fitted particles"), an integer 0..=8. Default 0.
+    pub surface_layers: u32,
     /// `material`: name of a material. Default "steel".
     pub material: String,
     /// `driver`: the pinion. Default {teeth 21, profile_shift 0, speed_rpm 60}.
@@ -396,6 +399,7 @@ impl GearPairSpec {
             teeth: TeethModelled::Count(1),
             rim: 1.0,
             hold_depth: 3.0,
+            surface_layers: 0,
             material: STEEL.to_string(),
             driver: DriverSpec {
                 teeth: 21,

@@ -49,6 +49,7 @@ const SECTION_KEYS: &[(&str, &[&str])] = &[
             "initial_gap",
             "rim",
             "hold_depth",
+            "surface_layers",
             "driver",
             "driven",
         ],
@@ -506,6 +507,21 @@ fn gear_pair(p: &mut Vec<Problem>, t: &mut TableReader) -> GearPairSpec {
     let initial_gap = t.number_or(p, "initial_gap", d.initial_gap);
     let rim = t.number_or(p, "rim", d.rim);
     let hold_depth = t.number_or(p, "hold_depth", d.hold_depth);
+    let layers = t.number_or(p, "surface_layers", d.surface_layers as f64);
+    let surface_layers =
+        if layers.fract() == 0.0 && (0.0..=gear::MAX_FITTED_LAYERS as f64).contains(&layers) {
+            layers as u32
+        } else {
+            p.push(Problem::with_value(
+                "gear_pair.surface_layers",
+                layers.to_string(),
+                format!(
+                    "an integer from 0 (square lattice) to {}",
+                    gear::MAX_FITTED_LAYERS
+                ),
+            ));
+            d.surface_layers
+        };
     let material = t.string_or(p, "material", &d.material);
 
     let mut dt = t.table_or_empty(p, "driver");
@@ -548,6 +564,7 @@ fn gear_pair(p: &mut Vec<Problem>, t: &mut TableReader) -> GearPairSpec {
         teeth,
         rim,
         hold_depth,
+        surface_layers,
         material,
         driver,
         driven,

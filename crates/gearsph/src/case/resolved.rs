@@ -260,6 +260,11 @@ fn gear_pair(o: &mut Out, g: &GearPairSpec) {
         number(g.hold_depth),
         "held layer at the driven rim, in dx",
     );
+    o.key(
+        "surface_layers",
+        number(g.surface_layers as f64),
+        "particle layers following the tooth outline (0: square lattice)",
+    );
     o.key("material", string(&g.material), "");
     let dr = &g.driver;
     o.key(
