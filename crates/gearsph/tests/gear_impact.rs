@@ -51,6 +51,35 @@ fn peak_stress_is_linear_in_speed() {
     assert!((r2 / 2.0 - 1.0).abs() < 0.05 && (r4 / 4.0 - 1.0).abs() < 0.05);
 }
 
+/// With the penalty contact (updated-Lagrangian and total-Lagrangian) the contact is as stiff as the bulk from
+/// the first touch and the peak stress is linear in the impact speed (docs/validation.md, "Formulations compared").
+#[test]
+fn peak_stress_is_linear_in_speed_with_penalty_contact() {
+    for formulation in ["updated_lagrangian", "total_lagrangian"] {
+        let p: Vec<f64> = [60, 120, 240]
+            .iter()
+            .map(|rpm| {
+                peak(&run(
+                    &format!("pen-{formulation}-{rpm}"),
+                    &[
+                        &format!("gear_pair.driver.speed_rpm={rpm}"),
+                        &format!("solver.formulation={formulation}"),
+                        "solver.contact=penalty",
+                    ],
+                ))
+            })
+            .collect();
+        let (r2, r4) = (p[1] / p[0], p[2] / p[0]);
+        println!(
+            "{formulation} + penalty: peak von Mises ratios {r2:.4} and {r4:.4} (ideal 2 and 4)"
+        );
+        assert!(
+            (r2 / 2.0 - 1.0).abs() < 0.05 && (r4 / 4.0 - 1.0).abs() < 0.05,
+            "{r2} {r4}"
+        );
+    }
+}
+
 #[test]
 fn profile_maximum_lies_near_the_pitch_circle() {
     let r = run("profile", &["gear_pair.driver.speed_rpm=240"]);

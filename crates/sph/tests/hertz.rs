@@ -116,6 +116,14 @@ fn study(dx: f64) -> (f64, usize, f64) {
     (mean, ratios.len(), widest / dx)
 }
 
+/// The coarsest resolution of the study, run in CI.
+#[test]
+fn peak_contact_pressure_matches_hertz_coarse() {
+    let (ratio, samples, b_dx) = study(14e-6);
+    println!("dx = 14 um: widest b = {b_dx:.2} dx; p_max / p0 = {ratio:.4} over {samples} steps with b >= 4 dx");
+    assert!(samples > 0 && (ratio - 1.0).abs() < 0.15, "{ratio}");
+}
+
 #[test]
 #[ignore]
 fn peak_contact_pressure_matches_hertz() {
