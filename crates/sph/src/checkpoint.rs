@@ -401,20 +401,9 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
                 self.clock.floor()
             ));
         }
+        check_particles(&ck.particles, &self.particles)?;
         let n = self.particles.len();
-        let p = &ck.particles;
         let lens = [
-            ("particles", p.len()),
-            ("velocities", p.velocity.len()),
-            ("masses", p.mass.len()),
-            ("densities", p.density.len()),
-            ("stresses", p.stress.len()),
-            ("sigma_zz values", p.stress_zz.len()),
-            ("body ids", p.body.len()),
-            ("fixed flags", p.fixed.len()),
-            ("depths", p.depth.len()),
-            ("normals", p.normal.len()),
-            ("original indices", p.original_index.len()),
             ("list positions", ck.list_positions.len()),
             ("kinematics", ck.kinematics.len()),
             ("accelerations", ck.accelerations.len()),
@@ -434,22 +423,6 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
                 "{} artificial stress tensors, {art_len} expected",
                 ck.artificial_stress.len()
             ));
-        }
-        let own = &self.particles;
-        let same_mass = p
-            .mass
-            .iter()
-            .zip(&own.mass)
-            .all(|(a, b)| a.to_bits() == b.to_bits());
-        if p.body != own.body
-            || p.fixed != own.fixed
-            || p.original_index != own.original_index
-            || !same_mass
-        {
-            return mismatch(
-                "the bodies, held particles, masses or particle order differ from the model's"
-                    .into(),
-            );
         }
         if ck.neighbour_radius.to_bits() != self.neighbours.radius().to_bits() {
             return mismatch(format!(

@@ -11,6 +11,7 @@ pub mod checkpoint;
 pub mod diagnostics;
 pub mod equations;
 pub mod error;
+mod integrator;
 pub mod interpolate;
 pub mod kernel;
 pub mod material;

@@ -22,6 +22,7 @@ use crate::equations::penalty::{penalty_accelerations, PenaltySettings};
 use crate::equations::viscosity::ArtificialViscosity;
 use crate::equations::FieldsView;
 use crate::error::{FailureSite, SphError};
+use crate::integrator;
 use crate::kernel::Kernel;
 use crate::material::{ElasticMaterial, StressState};
 use crate::math::{Matrix, Real, Vector};
@@ -374,54 +375,24 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
 
     fn kick(&mut self, dt: Real) {
         let acc = &self.acc;
-        self.particles
-            .velocity
-            .par_iter_mut()
-            .zip(self.particles.fixed.par_iter())
-            .zip(acc.par_iter())
-            .for_each(|((v, &fixed), a)| {
-                if !fixed {
-                    *v += a.total * dt;
-                }
-            });
+        integrator::kick(&mut self.particles, dt, |i| acc[i].total);
     }
 
     fn drift(&mut self, dt: Real) -> Result<(), SphError> {
         let h = self.radii.h;
-        let p = &mut self.particles;
-        let too_far = p
-            .position
-            .par_iter_mut()
-            .zip(p.velocity.par_iter())
-            .zip(p.fixed.par_iter())
-            .enumerate()
-            .filter_map(|(i, ((x, v), &fixed))| {
-                if fixed {
-                    return None;
-                }
-                *x += v * dt;
-                let d = v.norm() * dt;
-                (d > h).then_some((i, d))
-            })
-            .min_by_key(|&(i, _)| i);
-        if let Some((i, d)) = too_far {
-            return Err(SphError::MovedTooFar {
+        match integrator::drift(&mut self.particles, dt, h) {
+            Some((i, d)) => Err(SphError::MovedTooFar {
                 displacement: d,
                 h,
                 site: self.site(i),
-            });
+            }),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     fn needs_rebuild(&self) -> bool {
         let half_skin = 0.5 * self.settings.neighbour_skin * self.settings.spacing;
-        let lim = half_skin * half_skin;
-        self.particles
-            .position
-            .par_iter()
-            .zip(self.list_positions.par_iter())
-            .any(|(x, x0)| (x - x0).norm_squared() > lim)
+        integrator::moved_beyond(&self.particles.position, &self.list_positions, half_skin)
     }
 
     fn rebuild_neighbours(&mut self) {
@@ -583,47 +554,11 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
     }
 
     fn check_finite(&self) -> Result<(), SphError> {
-        let p = &self.particles;
-        let bad = (0..p.len()).into_par_iter().find_first(|&i| {
-            !(p.position[i].iter().all(|v| v.is_finite())
-                && p.velocity[i].iter().all(|v| v.is_finite())
-                && p.stress[i].iter().all(|v| v.is_finite())
-                && p.density[i].is_finite()
-                && p.density[i] > 0.0)
-        });
-        match bad {
-            None => Ok(()),
-            Some(i) => {
-                let field = if !p.position[i].iter().all(|v| v.is_finite()) {
-                    "position"
-                } else if !p.velocity[i].iter().all(|v| v.is_finite()) {
-                    "velocity"
-                } else if !p.stress[i].iter().all(|v| v.is_finite()) {
-                    "stress"
-                } else {
-                    "density"
-                };
-                Err(SphError::NonFinite {
-                    field,
-                    site: self.site(i),
-                })
-            }
-        }
+        integrator::check_finite(&self.particles, self.step, self.time, "density")
     }
 
     fn site(&self, i: usize) -> FailureSite {
-        let p = &self.particles;
-        let mut position = [0.0; 3];
-        for (k, c) in p.position[i].iter().take(3).enumerate() {
-            position[k] = *c;
-        }
-        FailureSite {
-            step: self.step,
-            time: self.time,
-            particle: p.original_index[i] as usize,
-            body: p.body[i] as usize,
-            position,
-        }
+        integrator::failure_site(&self.particles, i, self.step, self.time)
     }
 
     /// The particles (read-only).

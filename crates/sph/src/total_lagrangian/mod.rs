@@ -29,6 +29,7 @@ use crate::equations::pair::KernelRadii;
 use crate::equations::penalty::{penalty_accelerations, penalty_contact_energy, PenaltySettings};
 use crate::equations::FieldsView;
 use crate::error::{FailureSite, SphError};
+use crate::integrator;
 use crate::kernel::Kernel;
 use crate::math::{Matrix, Real, Vector};
 use crate::neighbours::NeighbourList;
@@ -237,45 +238,19 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
 
     fn kick(&mut self, dt: Real) {
         let (internal, contact) = (&self.internal, &self.contact);
-        let p = &mut self.particles;
-        p.velocity
-            .par_iter_mut()
-            .zip(p.fixed.par_iter())
-            .enumerate()
-            .for_each(|(i, (v, &fixed))| {
-                if !fixed {
-                    *v += (internal[i] + contact[i]) * dt;
-                }
-            });
+        integrator::kick(&mut self.particles, dt, |i| internal[i] + contact[i]);
     }
 
     fn drift(&mut self, dt: Real) -> Result<(), SphError> {
         let h = self.radii.h;
-        let p = &mut self.particles;
-        let too_far = p
-            .position
-            .par_iter_mut()
-            .zip(p.velocity.par_iter_mut())
-            .zip(p.fixed.par_iter())
-            .enumerate()
-            .filter_map(|(i, ((x, v), &fixed))| {
-                if fixed {
-                    *v = Vector::<D>::zeros();
-                    return None;
-                }
-                *x += *v * dt;
-                let d = v.norm() * dt;
-                (d > h).then_some((i, d))
-            })
-            .min_by_key(|&(i, _)| i);
-        if let Some((i, d)) = too_far {
-            return Err(SphError::MovedTooFar {
+        match integrator::drift(&mut self.particles, dt, h) {
+            Some((i, d)) => Err(SphError::MovedTooFar {
                 displacement: d,
                 h,
                 site: self.site(i),
-            });
+            }),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     fn has_contact(&self) -> bool {
@@ -287,15 +262,12 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
     }
 
     fn needs_rebuild(&self) -> bool {
-        if !self.has_contact() {
-            return false;
-        }
-        let lim = (0.5 * self.skin()).powi(2);
-        self.particles
-            .position
-            .par_iter()
-            .zip(self.list_positions.par_iter())
-            .any(|(x, x0)| (x - x0).norm_squared() > lim)
+        self.has_contact()
+            && integrator::moved_beyond(
+                &self.particles.position,
+                &self.list_positions,
+                0.5 * self.skin(),
+            )
     }
 
     /// The contact search: every pair closer than the contact distance plus the skin, at the current positions.
@@ -382,46 +354,16 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
     }
 
     fn check_finite(&self) -> Result<(), SphError> {
-        let p = &self.particles;
-        let finite = |v: &[Real]| v.iter().all(|c| c.is_finite());
-        let bad = (0..p.len()).into_par_iter().find_first(|&i| {
-            !(finite(p.position[i].as_slice())
-                && finite(p.velocity[i].as_slice())
-                && finite(p.stress[i].as_slice())
-                && p.density[i].is_finite()
-                && p.density[i] > 0.0)
-        });
-        let Some(i) = bad else {
-            return Ok(());
-        };
-        let field = if !finite(p.position[i].as_slice()) {
-            "position"
-        } else if !finite(p.velocity[i].as_slice()) {
-            "velocity"
-        } else if !finite(p.stress[i].as_slice()) {
-            "stress"
-        } else {
-            "density (det F <= 0: the particle's neighbourhood is inverted)"
-        };
-        Err(SphError::NonFinite {
-            field,
-            site: self.site(i),
-        })
+        integrator::check_finite(
+            &self.particles,
+            self.step,
+            self.time,
+            "density (det F <= 0: the particle's neighbourhood is inverted)",
+        )
     }
 
     fn site(&self, i: usize) -> FailureSite {
-        let p = &self.particles;
-        let mut position = [0.0; 3];
-        for (k, c) in p.position[i].iter().take(3).enumerate() {
-            position[k] = *c;
-        }
-        FailureSite {
-            step: self.step,
-            time: self.time,
-            particle: p.original_index[i] as usize,
-            body: p.body[i] as usize,
-            position,
-        }
+        integrator::failure_site(&self.particles, i, self.step, self.time)
     }
 
     /// The particles (read-only); `stress` is the Cauchy stress, `density` is `rho0 / det F`.
