@@ -508,12 +508,7 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
     }
 
     fn stage_accelerations(&mut self) {
-        let corrections: Vec<Matrix<D>> = self.kin.iter().map(|k| k.correction).collect();
-        let scaled = scaled_stresses(
-            &self.particles.stress,
-            &self.particles.density,
-            &corrections,
-        );
+        let scaled = scaled_stresses(&self.particles.stress, &self.particles.density, &self.kin);
         let inputs = MomentumInputs {
             scaled_stress: &scaled,
             artificial_stress: &self.art,

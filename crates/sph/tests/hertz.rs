@@ -87,22 +87,6 @@ fn study(dx: f64) -> (f64, usize, f64) {
         }
         let b = (4.0 * force * r / (std::f64::consts::PI * e_star)).sqrt();
         widest = widest.max(b);
-        if b >= 4.0 * dx
-            && std::env::var_os("HERTZ_PROFILE").is_some()
-            && solver.step_count().is_multiple_of(40)
-        {
-            let loaded: Vec<String> = columns
-                .iter()
-                .filter(|&&c| c > 0.0)
-                .map(|c| format!("{:.0}", c / dx * 1e-6))
-                .collect();
-            println!(
-                "t = {:.3e} s, F = {force:.4e} N/m, 2b = {:.1} dx, loaded columns (MPa): {}",
-                solver.time(),
-                2.0 * b / dx,
-                loaded.join(" ")
-            );
-        }
         if b >= 4.0 * dx {
             let p0 = (force * e_star / (std::f64::consts::PI * r)).sqrt();
             ratios.push(p_max / p0);

@@ -68,19 +68,9 @@ pub struct GearArgs {
         allow_negative_numbers = true
     )]
     pub profile_shift: f64,
-    /// Basic rack addendum h_aP*, modules.
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    pub addendum: f64,
-    /// Basic rack dedendum h_fP*, modules.
-    #[arg(long, default_value_t = 1.25, allow_negative_numbers = true)]
-    pub dedendum: f64,
-    /// Basic rack root fillet radius rho_fP*, modules.
-    #[arg(
-        long = "root-radius",
-        default_value_t = 0.38,
-        allow_negative_numbers = true
-    )]
-    pub root_radius: f64,
+    /// The basic rack that cuts the teeth.
+    #[command(flatten)]
+    pub rack: RackArgs,
     /// Print JSON (SI units) instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -96,6 +86,35 @@ pub struct GearArgs {
     /// Rim depth below the root circle, modules.
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub rim: f64,
+}
+
+/// The basic rack (ISO 53 profile A by default), shared by `gear` and `pair`.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct RackArgs {
+    /// Basic rack addendum h_aP*, modules.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub addendum: f64,
+    /// Basic rack dedendum h_fP*, modules.
+    #[arg(long, default_value_t = 1.25, allow_negative_numbers = true)]
+    pub dedendum: f64,
+    /// Basic rack root fillet radius rho_fP*, modules.
+    #[arg(
+        long = "root-radius",
+        default_value_t = 0.38,
+        allow_negative_numbers = true
+    )]
+    pub root_radius: f64,
+}
+
+impl RackArgs {
+    /// The rack in the geometry crate's terms.
+    pub fn rack(&self) -> BasicRack {
+        BasicRack {
+            addendum: self.addendum,
+            dedendum: self.dedendum,
+            root_radius: self.root_radius,
+        }
+    }
 }
 
 /// Arguments of `gearsph pair`.
@@ -117,19 +136,9 @@ pub struct PairArgs {
         allow_negative_numbers = true
     )]
     pub pressure_angle_deg: f64,
-    /// Basic rack addendum h_aP*, modules.
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    pub addendum: f64,
-    /// Basic rack dedendum h_fP*, modules.
-    #[arg(long, default_value_t = 1.25, allow_negative_numbers = true)]
-    pub dedendum: f64,
-    /// Basic rack root fillet radius rho_fP*, modules.
-    #[arg(
-        long = "root-radius",
-        default_value_t = 0.38,
-        allow_negative_numbers = true
-    )]
-    pub root_radius: f64,
+    /// The basic rack that cuts the teeth.
+    #[command(flatten)]
+    pub rack: RackArgs,
     /// Centre distance: metres, or with a unit (default: the zero-backlash distance).
     #[arg(long = "center-distance", value_parser = parse_length, allow_negative_numbers = true)]
     pub center_distance: Option<f64>,
@@ -254,11 +263,7 @@ fn print_json(v: &Value) -> AppResult<()> {
 
 /// `gearsph gear`: prints a gear's data, and writes `--export` if given.
 pub fn gear_command(args: &GearArgs) -> AppResult<()> {
-    let rack = BasicRack {
-        addendum: args.addendum,
-        dedendum: args.dedendum,
-        root_radius: args.root_radius,
-    };
+    let rack = args.rack.rack();
     let g = make_gear(
         args.module,
         args.teeth,
@@ -382,11 +387,7 @@ fn write_export(g: &Gear, args: &GearArgs, path: &Path, kind: ExportKind) -> App
 
 /// `gearsph pair`: prints the data of two gears in mesh.
 pub fn pair_command(args: &PairArgs) -> AppResult<()> {
-    let rack = BasicRack {
-        addendum: args.addendum,
-        dedendum: args.dedendum,
-        root_radius: args.root_radius,
-    };
+    let rack = args.rack.rack();
     let x = args.profile_shift.clone().unwrap_or_else(|| vec![0.0, 0.0]);
     let driver = make_gear(
         args.module,

@@ -8,6 +8,7 @@
 //! [`super::kinematics::contact_pair_active`]): contact transmits compression and shear, never tension.
 
 use super::artificial_stress::ArtificialStress;
+use super::kinematics::Kinematics;
 use super::pair::KernelRadii;
 use super::pair_cache::PairCache;
 use super::viscosity::{monaghan_pi, ArtificialViscosity};
@@ -96,18 +97,18 @@ pub fn acceleration_of<K: Kernel, const D: usize>(
     Acceleration { total, contact }
 }
 
-/// `(sigma_i / rho_i^2) B_i^T` for every particle: the per-particle factor of the momentum sum, formed once per
+/// `(sigma_i / rho_i^2) B_i^T` for every particle, with `B_i` from stage 1: the per-particle factor of the momentum sum, formed once per
 /// step instead of once per pair.
 pub fn scaled_stresses<const D: usize>(
     stress: &[Matrix<D>],
     density: &[Real],
-    correction: &[Matrix<D>],
+    kinematics: &[Kinematics<D>],
 ) -> Vec<Matrix<D>> {
     stress
         .par_iter()
         .zip(density.par_iter())
-        .zip(correction.par_iter())
-        .map(|((s, &rho), b)| (s / (rho * rho)) * b.transpose())
+        .zip(kinematics.par_iter())
+        .map(|((s, &rho), k)| (s / (rho * rho)) * k.correction.transpose())
         .collect()
 }
 
