@@ -172,3 +172,46 @@ fn gears_never_interpenetrate() {
     );
     assert!(closest > 0.5 * dx);
 }
+
+/// One tooth pair in 3D (face width 10 mm) against plane strain, total-Lagrangian with penalty contact, 240 rpm,
+/// dx = 0.6 mm, at 10 us: the largest von Mises stress on the driven flank at mid face width and the contact
+/// force per unit face width agree within 15% (docs/validation.md, "3D against plane strain").
+#[test]
+fn three_d_mid_face_stress_matches_plane_strain() {
+    let common = [
+        "discretization.spacing=0.6e-3",
+        "gear_pair.driver.speed_rpm=240",
+        "solver.end_time=10e-6",
+        "output.profile_times=[10e-6]",
+        "solver.formulation=total_lagrangian",
+        "solver.contact=penalty",
+    ];
+    let result = |name: &str, dimension: usize| {
+        let mut o: Vec<String> = common.iter().map(|s| s.to_string()).collect();
+        o.push(format!("domain.dimension={dimension}"));
+        let case = Case::from_toml("", name, &o).unwrap();
+        let dir = temp_dir(name);
+        let r = run_case(&case, &RunOptions::new(&dir)).unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+        let flank = r.summary["profiles"][0]["max_von_mises_pa"]
+            .as_f64()
+            .unwrap();
+        let force = *r.history.column("contact_force_n").unwrap().last().unwrap();
+        (flank, force)
+    };
+    let (flank_2d, force_per_width_2d) = result("plane-strain", 2);
+    let (flank_3d, force_3d) = result("solid", 3);
+    let force_per_width_3d = force_3d / 10e-3;
+    println!(
+        "mid-face flank von Mises {:.2} MPa (3D) vs {:.2} MPa (plane strain), {:+.1}%; contact force per width \
+         {:.0} vs {:.0} N/m, {:+.1}%",
+        flank_3d * 1e-6,
+        flank_2d * 1e-6,
+        100.0 * (flank_3d / flank_2d - 1.0),
+        force_per_width_3d,
+        force_per_width_2d,
+        100.0 * (force_per_width_3d / force_per_width_2d - 1.0)
+    );
+    assert!((flank_3d / flank_2d - 1.0).abs() < 0.15);
+    assert!((force_per_width_3d / force_per_width_2d - 1.0).abs() < 0.15);
+}

@@ -1,7 +1,7 @@
 //! Deformation gradient and the St Venant-Kirchhoff law of the total-Lagrangian formulation.
 //!
-//! `F_i = sum_j V0_j (x_j - x_i) (x) (B0_i^T g_ij) = [sum_j V0_j (x_j - x_i) (x) g_ij] B0_i` (exact for any affine
-//! motion `x = A X + b`, where it gives `F = A`, see [`super::reference`]); Green-Lagrange strain
+//! `F_i = I + [sum_j V0_j (u_j - u_i) (x) g_ij] B0_i`, `u = x - X` (exact for any affine motion `x = A X + b`,
+//! where it gives `F = A`, see [`super::reference`]; `I` where the correction fell back to the identity); Green-Lagrange strain
 //! `E = (F^T F - I)/2`; St Venant-Kirchhoff second Piola-Kirchhoff stress `S = lambda tr(E) I + 2 mu E`
 //! (Bonet & Wood, "Nonlinear Continuum Mechanics for Finite Element Analysis", 2008, sec. 6.4.1); first
 //! Piola-Kirchhoff `P = F S`; Cauchy `sigma = F S F^T / J`, `J = det F`.
@@ -16,21 +16,27 @@ use crate::equations::constitutive::HookeConstants;
 use crate::material::StressState;
 use crate::math::{determinant, Matrix, Real, Vector};
 
-/// `F_i = [sum_j V0_j (x_j - x_i) (x) g_ij] B0_i`.
+/// `F_i = I + [sum_j V0_j (u_j - u_i) (x) g_ij] B0_i` with the displacements `u = x - X`.
+///
+/// Where `B0_i` is the inverse of `M0_i` this is `[sum_j V0_j (x_j - x_i) (x) g_ij] B0_i` exactly; written on
+/// the displacements it also gives `F = I` in the reference configuration where `B0_i` fell back to the identity
+/// (3D corners and edges with too few neighbours), which the position form would turn into a spurious initial
+/// stress. It is also the better-conditioned form for small strains (F - I is summed directly).
 #[inline]
 pub fn deformation_gradient_of<const D: usize>(
     i: usize,
     position: &[Vector<D>],
+    reference: &[Vector<D>],
     volume0: &[Real],
     pairs: &ReferencePairs<D>,
     correction: &Matrix<D>,
 ) -> Matrix<D> {
-    let x_i = position[i];
+    let u_i = position[i] - reference[i];
     let sum = pairs.of(i).iter().fold(Matrix::<D>::zeros(), |m, p| {
         let j = p.j as usize;
-        m + ((position[j] - x_i) * volume0[j]) * p.grad_w.transpose()
+        m + ((position[j] - reference[j] - u_i) * volume0[j]) * p.grad_w.transpose()
     });
-    sum * correction
+    Matrix::<D>::identity() + sum * correction
 }
 
 /// Green-Lagrange strain `E = (F^T F - I) / 2`.
@@ -142,6 +148,36 @@ mod tests {
                 let fd = (svk_energy_density(&fp, &k) - svk_energy_density(&fm, &k)) / (2.0 * d);
                 assert!((fd - p[(a, b)]).abs() < 1e-6 * p.norm(), "{a}{b}");
             }
+        }
+    }
+
+    /// A particle whose neighbours all lie on one line has a singular M0; its correction falls back to the
+    /// identity. It must still be unstrained in the reference configuration and under a translation (the
+    /// position form `[sum_j V0_j x_ji (x) g_ij] B0` gives M0 there, a spurious strain of order one).
+    #[test]
+    fn reference_state_is_unstrained_where_the_correction_falls_back() {
+        use crate::kernel::CubicSpline;
+        use crate::total_lagrangian::reference::{reference_corrections, ReferencePairs};
+        let dx = 1e-3;
+        let reference: Vec<Vector<2>> = (0..5)
+            .map(|k| Vector::<2>::new(k as Real * dx, 0.0))
+            .collect();
+        let volume = vec![dx * dx; 5];
+        let pairs = ReferencePairs::build::<CubicSpline>(&reference, &[0; 5], 1.2 * dx);
+        let correction = reference_corrections(&reference, &volume, &pairs);
+        assert_eq!(
+            correction[2],
+            Matrix::<2>::identity(),
+            "expected the fallback"
+        );
+        let shifted: Vec<Vector<2>> = reference
+            .iter()
+            .map(|x| x + Vector::<2>::new(3e-4, -2e-4))
+            .collect();
+        for positions in [&reference, &shifted] {
+            let f =
+                deformation_gradient_of(2, positions, &reference, &volume, &pairs, &correction[2]);
+            assert!((f - Matrix::<2>::identity()).norm() < 1e-12, "{f}");
         }
     }
 }

@@ -284,6 +284,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
     fn stage_deformation(&mut self) {
         let bodies = &self.bodies;
         let (pairs, correction, volume0) = (&self.pairs, &self.correction, &self.volume0);
+        let reference = &self.reference;
         let p = &mut self.particles;
         let position = &p.position;
         let body = &p.body;
@@ -296,7 +297,8 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             .enumerate()
             .for_each(|(i, ((((f, pb), sigma), szz), rho))| {
                 let b = &bodies[body[i] as usize];
-                *f = deformation_gradient_of(i, position, volume0, pairs, &correction[i]);
+                *f =
+                    deformation_gradient_of(i, position, reference, volume0, pairs, &correction[i]);
                 let s = st_venant_kirchhoff(f, &b.hooke);
                 *pb = s.pk1 * correction[i].transpose();
                 *sigma = s.cauchy;
