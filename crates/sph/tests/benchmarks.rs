@@ -163,7 +163,8 @@ fn tl_plate(layers: usize, periods: f64, hourglass: f64) -> PlateRun {
         ..TlSettings::default()
     };
     let sim = Tl::new(plate_settings(dx), vec![body], tl).unwrap();
-    let energy = |s: &Tl| body_stats(s)[0].kinetic_energy + s.strain_energy()[0];
+    let energy =
+        |s: &Tl| body_stats(s)[0].kinetic_energy + s.strain_energy()[0] + s.hourglass_energy()[0];
     run_plate(sim, dx, periods, energy).unwrap()
 }
 
@@ -194,17 +195,18 @@ fn oscillating_plate_period_matches_thin_plate_theory_and_converges() {
     assert!((fine.period / t - 1.0).abs() < (coarse.period / t - 1.0).abs());
 }
 
-/// Energy over two periods (eight layers) with viscosity and hourglass control off: the scheme is then
-/// conservative (the stress force is -dU/dx). The hourglass force has no potential; its effect is reported.
+/// Energy over the first five periods (eight layers) with viscosity off and the default hourglass control: the
+/// stress force is -dU/dx of the strain energy and the hourglass force -dU_hg/dx of its own potential, so
+/// kinetic + strain + hourglass energy is conserved.
 #[test]
 fn oscillating_plate_conserves_energy_without_viscosity() {
-    let run = tl_plate(8, 2.0, 0.0);
-    report_plate("TL oscillating plate, two periods, hourglass off", 8, &run);
+    let run = tl_plate(8, 5.0, DEFAULT_HOURGLASS);
+    report_plate("TL oscillating plate, five periods", 8, &run);
     assert!(run.energy_deviation < 0.01, "{}", run.energy_deviation);
 }
 
-/// Finer and longer: 16 layers (1.3e8 particle steps a period) and five periods at 8 layers, with and without
-/// hourglass control; minutes on two cores, hence ignored in CI (run with `--ignored`).
+/// Finer and longer: 16 layers (1.3e8 particle steps a period), and five periods at 8 layers without hourglass
+/// control; minutes on two cores, hence ignored in CI (run with `--ignored`).
 #[test]
 #[ignore]
 fn oscillating_plate_fine() {
@@ -219,12 +221,6 @@ fn oscillating_plate_fine() {
         &long,
     );
     assert!(long.energy_deviation < 0.01);
-    let long_hg = tl_plate(8, 5.0, DEFAULT_HOURGLASS);
-    report_plate(
-        "TL oscillating plate, five periods, hourglass on",
-        8,
-        &long_hg,
-    );
 }
 
 /// The updated-Lagrangian solver on the same plate (paper settings without viscosity): reported, not a
@@ -427,8 +423,8 @@ const RING_DX: f64 = 1.25e-3;
 const RING_END: f64 = 4.0e-4;
 /// The smoothness target of [`stress_roughness`] (a smooth field gives a few per cent, a zig-zag about 1).
 const SMOOTH_TARGET: f64 = 0.2;
-/// The bound asserted: the target is missed (measured 0.28 with the default hourglass coefficient, 0.37 without
-/// it, 0.20 with alpha = 10; the updated-Lagrangian solver 0.68), see docs/total-lagrangian.md.
+/// The bound asserted: the target is missed (measured 0.255 with the default hourglass coefficient, 0.37 without
+/// it, 0.17 with alpha = 10; the updated-Lagrangian solver 0.68), see docs/total-lagrangian.md.
 const SMOOTH_ASSERTED: f64 = 0.3;
 
 fn ring_settings(dx: f64) -> SolverSettings {

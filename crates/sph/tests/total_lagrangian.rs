@@ -222,6 +222,7 @@ fn run_impact(settings: SolverSettings, tl: TlSettings, end_time: f64, t_return:
     let energy = |s: &Tl| {
         body_stats(s).iter().map(|b| b.kinetic_energy).sum::<f64>()
             + s.strain_energy().iter().sum::<f64>()
+            + s.hourglass_energy().iter().sum::<f64>()
             + s.contact_energy()
     };
     let e0 = energy(&solver);

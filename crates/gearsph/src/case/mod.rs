@@ -224,8 +224,9 @@ pub struct SolverSettings {
     /// `artificial_stress`: an inline table, `true` for the defaults, or `false` to disable (`None`).
     /// Default {epsilon 0.3, exponent 4}.
     pub artificial_stress: Option<ArtificialStress>,
-    /// `hourglass`: hourglass-control coefficient of the total-Lagrangian formulation (Ganzenmueller 2015),
-    /// >= 0 (0: off); ignored by the updated-Lagrangian one. Default 1.0.
+    /// `hourglass`: hourglass-control coefficient of the total-Lagrangian formulation (Ganzenmueller's
+    /// deviation, with a potential; docs/total-lagrangian.md), >= 0 (0: off); ignored by the updated-Lagrangian
+    /// one. Default 1.0.
     pub hourglass: f64,
     /// `penalty`: an inline table, keys default individually. Default {1.0, 1.0, 1.0}.
     pub penalty: PenaltyContact,

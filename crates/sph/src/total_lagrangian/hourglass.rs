@@ -8,14 +8,16 @@
 //! the scheme drifts in energy (1.3% over the oscillating plate's first period at 8 layers). Here the same
 //! deviation is the argument of an energy,
 //!
-//! `U_hg = 1/2 sum_i sum_j c_ij |gamma_ij|^2`, `gamma_ij = F_i X_ji - x_ji`,
+//! `U_hg = 1/2 sum_i sum_j c_ij |gamma_ij|^2`, `gamma_ij = (F_i + F_j)/2 X_ji - x_ji`,
 //! `c_ij = alpha E V0_i V0_j W0_ij / |X_ji|^2`,
 //!
-//! and the force is its exact negative gradient. With `F_i = I + sum_k V0_k u_ki (x) gt_ik`
-//! (`gt_ik = B0_i^T g_ik`, the corrected reference gradient; see [`super::deformation`]) every `gamma_ij` is
-//! linear in the displacements, and
+//! and the force is its exact negative gradient. The mean of the two gradients, as in Ganzenmueller's spring,
+//! predicts `x_ji` exactly for any quadratic displacement field where the gradients are exact, so that bending
+//! is not stiffened to first order (with `F_i` alone the plate's period shortened by 2.8% at 8 layers).
+//! With `F_i = I + sum_k V0_k u_ki (x) gt_ik` (`gt_ik = B0_i^T g_ik`, the corrected reference gradient; see
+//! [`super::deformation`]) every `gamma_ij` is linear in the displacements, `gamma_ji = -gamma_ij`, and
 //!
-//! `dU/du_m = sum_{i in N(m)} (V0_m G_i gt_im - c_im gamma_im) - G_m s_m + h_m`,
+//! `dU/du_m = sum_{i in N(m)} V0_m G_i gt_im - G_m s_m + 2 h_m`,
 //!
 //! with the per-particle moments `G_i = sum_j c_ij gamma_ij (x) X_ji`, `h_i = sum_j c_ij gamma_ij` and the
 //! constant `s_i = sum_k V0_k gt_ik`. Two gathers over the reference pairs: the moments, then the forces.
@@ -65,10 +67,9 @@ pub fn corrected_gradient_sums<const D: usize>(
     (0..pairs.len())
         .into_par_iter()
         .map(|i| {
-            let sum = pairs
-                .of(i)
-                .iter()
-                .fold(Vector::<D>::zeros(), |s, p| s + p.grad_w * volume0[p.j as usize]);
+            let sum = pairs.of(i).iter().fold(Vector::<D>::zeros(), |s, p| {
+                s + p.grad_w * volume0[p.j as usize]
+            });
             correction[i].transpose() * sum
         })
         .collect()
@@ -82,12 +83,13 @@ impl<'a, const D: usize> HourglassInputs<'a, D> {
             / reference_ji.norm_squared()
     }
 
-    /// `gamma_ij = F_i X_ji - x_ji`, written as `(F_i - I) X_ji - (u_j - u_i)` so that no digits are lost to
-    /// the cancellation of `F_i X_ji` against `x_ji` at small strains.
+    /// `gamma_ij = (F_i + F_j)/2 X_ji - x_ji`, written as `((F_i - I) + (F_j - I))/2 X_ji - (u_j - u_i)` so
+    /// that no digits are lost to the cancellation of `F X_ji` against `x_ji` at small strains.
     #[inline]
     fn deviation(&self, i: usize, j: usize, reference_ji: &Vector<D>) -> Vector<D> {
         let u_ji = (self.position[j] - self.reference[j]) - (self.position[i] - self.reference[i]);
-        (self.deformation[i] - Matrix::<D>::identity()) * reference_ji - u_ji
+        let strain = self.deformation[i] + self.deformation[j] - Matrix::<D>::identity() * 2.0;
+        strain * reference_ji * 0.5 - u_ji
     }
 
     /// The moments `G_i`, `h_i` of every particle, in parallel.
@@ -119,14 +121,12 @@ impl<'a, const D: usize> HourglassInputs<'a, D> {
         pairs: &ReferencePairs<D>,
         moments: &HourglassMoments<D>,
     ) -> Vector<D> {
-        let mut grad = moments.h[m] - moments.g[m] * self.gradient_sum[m];
+        let mut grad = moments.h[m] * 2.0 - moments.g[m] * self.gradient_sum[m];
         for p in pairs.of(m) {
             let i = p.j as usize;
             // gt_im = B0_i^T g_im, and g_im = grad W(X_i - X_m) = -g_mi.
             let gt_im = self.correction[i].transpose() * (-p.grad_w);
-            let x_mi = self.reference[m] - self.reference[i];
-            let c_im = self.coefficient(i, m, p.w, &x_mi);
-            grad += moments.g[i] * gt_im * self.volume0[m] - self.deviation(i, m, &x_mi) * c_im;
+            grad += moments.g[i] * gt_im * self.volume0[m];
         }
         -grad
     }
@@ -192,7 +192,14 @@ mod tests {
     fn evaluate(b: &Block, position: &[Vector<2>]) -> (Real, Vec<Vector<2>>) {
         let deformation: Vec<Matrix<2>> = (0..position.len())
             .map(|i| {
-                deformation_gradient_of(i, position, &b.reference, &b.volume, &b.pairs, &b.correction[i])
+                deformation_gradient_of(
+                    i,
+                    position,
+                    &b.reference,
+                    &b.volume,
+                    &b.pairs,
+                    &b.correction[i],
+                )
             })
             .collect();
         let stiffness = [2.0e11];
@@ -208,7 +215,9 @@ mod tests {
         };
         let mut moments = HourglassMoments::default();
         inp.moments(&b.pairs, &mut moments);
-        let forces = (0..position.len()).map(|m| inp.force_on(m, &b.pairs, &moments)).collect();
+        let forces = (0..position.len())
+            .map(|m| inp.force_on(m, &b.pairs, &moments))
+            .collect();
         (inp.energy(&b.pairs, 1)[0], forces)
     }
 
@@ -239,7 +248,11 @@ mod tests {
                 let mut minus = x.clone();
                 minus[m][a] -= eps;
                 let fd = -(evaluate(&b, &plus).0 - evaluate(&b, &minus).0) / (2.0 * eps);
-                assert!((fd - forces[m][a]).abs() < 1e-6 * scale, "particle {m}, axis {a}: {fd} vs {}", forces[m][a]);
+                assert!(
+                    (fd - forces[m][a]).abs() < 1e-6 * scale,
+                    "particle {m}, axis {a}: {fd} vs {}",
+                    forces[m][a]
+                );
             }
         }
     }
@@ -249,7 +262,11 @@ mod tests {
         let b = block();
         let (sn, cs) = 0.6f64.sin_cos();
         let a = Matrix::<2>::new(cs, -sn, sn, cs) * Matrix::<2>::new(1.01, 0.02, 0.0, 0.99);
-        let x: Vec<Vector<2>> = b.reference.iter().map(|x| a * x + Vector::<2>::new(0.3, -0.1)).collect();
+        let x: Vec<Vector<2>> = b
+            .reference
+            .iter()
+            .map(|x| a * x + Vector::<2>::new(0.3, -0.1))
+            .collect();
         let (u, forces) = evaluate(&b, &x);
         let (_, wobbly_forces) = evaluate(&b, &wobbly(&b, 2e-5));
         let scale = wobbly_forces.iter().map(|f| f.norm()).fold(0.0, Real::max);
@@ -264,7 +281,11 @@ mod tests {
         let (_, forces) = evaluate(&b, &x);
         let scale = forces.iter().map(|f| f.norm()).fold(0.0, Real::max);
         let total: Vector<2> = forces.iter().sum();
-        let torque: Real = x.iter().zip(&forces).map(|(x, f)| x[0] * f[1] - x[1] * f[0]).sum();
+        let torque: Real = x
+            .iter()
+            .zip(&forces)
+            .map(|(x, f)| x[0] * f[1] - x[1] * f[0])
+            .sum();
         assert!(total.norm() < 1e-12 * scale, "{total}");
         assert!(torque.abs() < 1e-12 * scale * 5e-3, "{torque}");
     }

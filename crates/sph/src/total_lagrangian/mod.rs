@@ -5,14 +5,14 @@
 //!
 //! The scheme, per step (kick-drift-kick leapfrog, as [`crate::solver`]):
 //! 1. `v += dt/2 a`; `x += dt v` (fixed particles keep zero velocity and their positions),
-//! 2. deformation: `F_i = [sum_j V0_j (x_j - x_i) (x) g_ij] B0_i` ([`deformation`], [`reference`]),
+//! 2. deformation: `F_i = I + [sum_j V0_j (u_j - u_i) (x) g_ij] B0_i`, `u = x - X` ([`deformation`], [`reference`]),
 //!    St Venant-Kirchhoff `S = lambda tr(E) I + 2 mu E`, `P = F S`; the particles keep the Cauchy stress
 //!    `sigma = P F^T / J` and `rho = rho0 / J`,
-//! 3. forces: `m_i a_i = sum_j V0_i V0_j (P_i B0_i^T + P_j B0_j^T) g_ij` + hourglass control + artificial
-//!    viscosity ([`forces`]) + penalty contact with other bodies ([`crate::equations::penalty`]); `v += dt/2 a`.
+//! 3. forces: `m_i a_i = sum_j V0_i V0_j (P_i B0_i^T + P_j B0_j^T) g_ij` + artificial viscosity
+//!    ([`forces`]) + hourglass control with a potential ([`hourglass`]) + penalty contact with other bodies ([`crate::equations::penalty`]); `v += dt/2 a`.
 //!
 //! Kick-drift-kick is velocity Verlet: second order, time reversible and symplectic, so with a conservative
-//! force (stress and contact without damping) the energy oscillates about its initial value instead of drifting;
+//! force (stress, hourglass control and contact without damping) the energy oscillates about its initial value instead of drifting;
 //! one force evaluation per step. Time step: `min(cfl h / (c_p + |v|max), cfl sqrt(h / |a|max))`
 //! ([`TimeStepControl`]) and, with more than one body, the contact step
 //! [`PenaltySettings::stable_time_step`].
@@ -22,6 +22,7 @@
 pub mod checkpoint;
 pub mod deformation;
 pub mod forces;
+pub mod hourglass;
 pub mod reference;
 
 use crate::equations::momentum::Acceleration;
@@ -38,21 +39,22 @@ use crate::solver::{BodyInfo, BodySetup, Simulation, Solver, SolverSettings};
 use crate::timestep::TimeStepControl;
 use deformation::{deformation_gradient_of, st_venant_kirchhoff, svk_energy_density};
 use forces::{internal_accelerations, TlForceInputs, TlForceSettings};
+use hourglass::{corrected_gradient_sums, HourglassInputs, HourglassMoments};
 use rayon::prelude::*;
 use reference::{reference_corrections, ReferencePairs};
 use std::marker::PhantomData;
 
-/// Default hourglass coefficient alpha (see [`forces`]). Measured (docs/total-lagrangian.md): on the colliding
-/// rubber rings it lowers the particle-scale roughness of the stress from 0.37 (off) to 0.28 (alpha = 10: 0.20);
-/// it shortens the bending period of the oscillating plate by less than 1% (8 layers: +8.2% off, +7.3% on, against
-/// thin-plate theory); its force has no potential, so the energy is no longer exactly conserved (plate, 8 layers,
-/// 1.1 periods: 1.3% instead of 0.000%).
+/// Default hourglass coefficient alpha (see [`hourglass`]). Measured (docs/total-lagrangian.md): on the colliding
+/// rubber rings it lowers the particle-scale roughness of the stress from 0.37 (off) to 0.26 (alpha = 10: 0.17);
+/// it shortens the bending period of the oscillating plate by less than 1% (8 layers: +8.2% off, +7.4% on, against
+/// thin-plate theory) and lowers the gear's contact peak by 10% (alpha = 10: 37%); it has a potential, so the
+/// energy stays conserved.
 pub const DEFAULT_HOURGLASS: Real = 1.0;
 
 /// Settings of the total-Lagrangian formulation besides [`SolverSettings`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TlSettings {
-    /// Hourglass coefficient alpha of [`forces::hourglass_force`] (0: off). Default [`DEFAULT_HOURGLASS`].
+    /// Hourglass coefficient alpha of [`hourglass`] (0: off). Default [`DEFAULT_HOURGLASS`].
     pub hourglass: Real,
     /// Penalty contact between bodies.
     pub contact: PenaltySettings,
@@ -85,6 +87,8 @@ pub struct TotalLagrangianSolver<K: Kernel, const D: usize> {
     volume0: Vec<Real>,
     pairs: ReferencePairs<D>,
     correction: Vec<Matrix<D>>,
+    gradient_sum: Vec<Vector<D>>,
+    hourglass_moments: HourglassMoments<D>,
     deformation: Vec<Matrix<D>>,
     pk1_corrected: Vec<Matrix<D>>,
     internal: Vec<Vector<D>>,
@@ -123,6 +127,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         let volume0: Vec<Real> = (0..n).map(|i| particles.volume(i)).collect();
         let pairs = ReferencePairs::build::<K>(&reference, &particles.body, radii.h);
         let correction = reference_corrections(&reference, &volume0, &pairs);
+        let gradient_sum = corrected_gradient_sums(&volume0, &pairs, &correction);
         let contact = tl.contact.with_modulus_of(
             bodies
                 .iter()
@@ -152,6 +157,8 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             volume0,
             pairs,
             correction,
+            gradient_sum,
+            hourglass_moments: HourglassMoments::default(),
             deformation: vec![Matrix::<D>::identity(); n],
             pk1_corrected: vec![Matrix::<D>::zeros(); n],
             internal: vec![Vector::<D>::zeros(); n],
@@ -324,24 +331,34 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
     fn stage_accelerations(&mut self) {
         let p = &self.particles;
         let inputs = TlForceInputs {
-            reference: &self.reference,
             position: &p.position,
             velocity: &p.velocity,
             mass: &p.mass,
             density: &p.density,
             volume0: &self.volume0,
-            deformation: &self.deformation,
             pk1_corrected: &self.pk1_corrected,
             body: &p.body,
-            youngs_modulus: &self.youngs_modulus,
             sound_speed: &self.sound_speed,
         };
         let settings = TlForceSettings {
             h: self.radii.h,
-            hourglass: self.tl.hourglass,
             viscosity: self.settings.viscosity,
         };
         internal_accelerations::<K, D>(&inputs, &self.pairs, &settings, &mut self.internal);
+        if self.tl.hourglass > 0.0 {
+            let stiffness = self.hourglass_stiffness();
+            let mut moments = std::mem::take(&mut self.hourglass_moments);
+            let mut internal = std::mem::take(&mut self.internal);
+            let inputs = self.hourglass_inputs(&stiffness);
+            inputs.moments(&self.pairs, &mut moments);
+            let (pairs, mass) = (&self.pairs, &self.particles.mass);
+            internal
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(i, a)| *a += inputs.force_on(i, pairs, &moments) / mass[i]);
+            self.internal = internal;
+            self.hourglass_moments = moments;
+        }
         if self.has_contact() {
             let mut contact = std::mem::take(&mut self.contact);
             penalty_accelerations::<K, D>(
@@ -405,8 +422,8 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             .collect()
     }
 
-    /// St Venant-Kirchhoff strain energy of each body, `sum_i V0_i w(F_i)`, J (J/m in 2D): the energy the
-    /// scheme conserves, with the kinetic energy, when viscosity, damping and hourglass control are off.
+    /// St Venant-Kirchhoff strain energy of each body, `sum_i V0_i w(F_i)`, J (J/m in 2D): with the kinetic and the
+    /// hourglass energy, the energy the scheme conserves when viscosity and contact damping are off.
     pub fn strain_energy(&self) -> Vec<Real> {
         let mut e = vec![0.0; self.bodies.len()];
         for (i, f) in self.deformation.iter().enumerate() {
@@ -414,6 +431,39 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             e[b] += self.volume0[i] * svk_energy_density(f, &self.bodies[b].hooke);
         }
         e
+    }
+
+    /// `alpha E` of each body, Pa: the stiffness of the hourglass control.
+    fn hourglass_stiffness(&self) -> Vec<Real> {
+        self.youngs_modulus
+            .iter()
+            .map(|e| self.tl.hourglass * e)
+            .collect()
+    }
+
+    fn hourglass_inputs<'a>(&'a self, stiffness: &'a [Real]) -> HourglassInputs<'a, D> {
+        HourglassInputs {
+            reference: &self.reference,
+            position: &self.particles.position,
+            volume0: &self.volume0,
+            deformation: &self.deformation,
+            correction: &self.correction,
+            gradient_sum: &self.gradient_sum,
+            body: &self.particles.body,
+            stiffness,
+        }
+    }
+
+    /// Energy of the hourglass control of each body, J (J/m in 2D), `U_hg` of [`hourglass`]: with viscosity and
+    /// contact damping off, kinetic + [`TotalLagrangianSolver::strain_energy`] + this (+ the contact energy) is
+    /// conserved. Zero with the hourglass control off.
+    pub fn hourglass_energy(&self) -> Vec<Real> {
+        if self.tl.hourglass == 0.0 {
+            return vec![0.0; self.bodies.len()];
+        }
+        let stiffness = self.hourglass_stiffness();
+        self.hourglass_inputs(&stiffness)
+            .energy(&self.pairs, self.bodies.len())
     }
 
     /// Potential energy of the penalty contact springs, J (J/m in 2D); see
