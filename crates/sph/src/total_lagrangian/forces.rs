@@ -6,11 +6,13 @@
 //! positive, `g_ij` pointing from i towards j and `sum_j g_ij` pointing into the body at a surface, a stretched
 //! body pulls its surface particles inwards.
 //!
-//! The hourglass control is a separate pass ([`super::hourglass`]).
+//! Hourglass control ([`super::hourglass`]): its moments come from a pass of their own; the forces are added
+//! here, in the same loop over the pairs.
 //!
 //! Artificial viscosity (Monaghan 1992, [`crate::equations::viscosity`]), on the current positions of the
 //! reference pairs: `m_i a_i -= sum_j m_i m_j Pi_ij grad_x W(x_ij, h)`.
 
+use super::hourglass::HourglassMoments;
 use super::reference::ReferencePairs;
 use crate::equations::viscosity::{monaghan_pi, ArtificialViscosity};
 use crate::kernel::Kernel;
@@ -35,6 +37,8 @@ pub struct TlForceInputs<'a, const D: usize> {
     pub body: &'a [u16],
     /// P-wave speed of each body, m/s.
     pub sound_speed: &'a [Real],
+    /// The hourglass moments of this configuration, if the control is on.
+    pub hourglass: Option<&'a HourglassMoments<D>>,
 }
 
 /// Settings of the internal-force stage.
@@ -46,7 +50,7 @@ pub struct TlForceSettings {
     pub viscosity: Option<ArtificialViscosity>,
 }
 
-/// Internal acceleration of particle `i` (stress, viscosity), m/s^2.
+/// Internal acceleration of particle `i` (stress, hourglass control, viscosity), m/s^2.
 #[inline]
 pub fn internal_acceleration_of<K: Kernel, const D: usize>(
     i: usize,
@@ -59,11 +63,16 @@ pub fn internal_acceleration_of<K: Kernel, const D: usize>(
     let v0_i = inp.volume0[i];
     let c = inp.sound_speed[b_i];
     let support = K::SUPPORT * s.h;
-    let mut force = Vector::<D>::zeros();
+    let mut force = inp
+        .hourglass
+        .map_or(Vector::<D>::zeros(), |hg| hg.own_force(i));
     for p in pairs.of(i) {
         let j = p.j as usize;
         let v0_j = inp.volume0[j];
         force += (pb_i + inp.pk1_corrected[j]) * p.grad_w * (v0_i * v0_j);
+        if let Some(hg) = inp.hourglass {
+            force += hg.pair_force(j, &p.grad_w, v0_i);
+        }
         if let Some(av) = &s.viscosity {
             let x_ji = inp.position[j] - x_i;
             let r = x_ji.norm();

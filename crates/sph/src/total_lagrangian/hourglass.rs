@@ -20,7 +20,9 @@
 //! `dU/du_m = sum_{i in N(m)} V0_m G_i gt_im - G_m s_m + 2 h_m`,
 //!
 //! with the per-particle moments `G_i = sum_j c_ij gamma_ij (x) X_ji`, `h_i = sum_j c_ij gamma_ij` and the
-//! constant `s_i = sum_k V0_k gt_ik`. Two gathers over the reference pairs: the moments, then the forces.
+//! constant `s_i = sum_k V0_k gt_ik`. Two gathers over the reference pairs: the moments (kept as
+//! `G_i B0_i^T` and `2 h_i - G_i s_i`), then the forces, `f_m = -(2 h_m - G_m s_m) + V0_m sum_i G_i B0_i^T g_mi`
+//! (`g_mi = -g_im`), which the stress pass of [`super::forces`] adds in its own loop over the pairs.
 //! `U_hg` is zero and the force vanishes for every affine motion (rigid rotation of any size included); `U_hg`
 //! is invariant under translations and rotations of the current configuration, so linear and angular momentum
 //! are conserved; with viscosity off the total energy, elastic + hourglass + kinetic, is conserved to the
@@ -50,12 +52,29 @@ pub struct HourglassInputs<'a, const D: usize> {
     pub stiffness: &'a [Real],
 }
 
-/// The per-particle moments of the deviations: `G_i = sum_j c_ij gamma_ij (x) X_ji` and
-/// `h_i = sum_j c_ij gamma_ij`.
+/// The per-particle moments of the deviations, in the form the force needs: `G_i B0_i^T` and
+/// `2 h_i - G_i s_i`, with `G_i = sum_j c_ij gamma_ij (x) X_ji`, `h_i = sum_j c_ij gamma_ij`.
 #[derive(Clone, Debug, Default)]
 pub struct HourglassMoments<const D: usize> {
-    g: Vec<Matrix<D>>,
-    h: Vec<Vector<D>>,
+    /// `G_i B0_i^T`, N (N/m in 2D).
+    pub corrected: Vec<Matrix<D>>,
+    /// `2 h_i - G_i s_i`, N (N/m in 2D).
+    pub own: Vec<Vector<D>>,
+}
+
+impl<const D: usize> HourglassMoments<D> {
+    /// The part of the hourglass force on `m` from its pair with neighbour `i`, where `grad_w` is `g_mi` and
+    /// `volume_m` is `V0_m`: `V0_m G_i B0_i^T g_mi`.
+    #[inline]
+    pub fn pair_force(&self, i: usize, grad_w: &Vector<D>, volume_m: Real) -> Vector<D> {
+        self.corrected[i] * grad_w * volume_m
+    }
+
+    /// The part of the hourglass force on `m` from its own moments: `-(2 h_m - G_m s_m)`.
+    #[inline]
+    pub fn own_force(&self, m: usize) -> Vector<D> {
+        -self.own[m]
+    }
 }
 
 /// `s_i = sum_k V0_k B0_i^T g_ik` for every particle (constant: reference quantities only).
@@ -92,43 +111,41 @@ impl<'a, const D: usize> HourglassInputs<'a, D> {
         strain * reference_ji * 0.5 - u_ji
     }
 
-    /// The moments `G_i`, `h_i` of every particle, in parallel.
+    /// The moments of every particle, in parallel.
     pub fn moments(&self, pairs: &ReferencePairs<D>, out: &mut HourglassMoments<D>) {
         let n = pairs.len();
-        out.g.resize(n, Matrix::<D>::zeros());
-        out.h.resize(n, Vector::<D>::zeros());
-        out.g
+        out.corrected.resize(n, Matrix::<D>::zeros());
+        out.own.resize(n, Vector::<D>::zeros());
+        out.corrected
             .par_iter_mut()
-            .zip(out.h.par_iter_mut())
+            .zip(out.own.par_iter_mut())
             .enumerate()
-            .for_each(|(i, (g, h))| {
-                *g = Matrix::<D>::zeros();
-                *h = Vector::<D>::zeros();
+            .for_each(|(i, (corrected, own))| {
+                let mut g = Matrix::<D>::zeros();
+                let mut h = Vector::<D>::zeros();
                 for p in pairs.of(i) {
                     let j = p.j as usize;
                     let x_ji = self.reference[j] - self.reference[i];
                     let cg = self.deviation(i, j, &x_ji) * self.coefficient(i, j, p.w, &x_ji);
-                    *g += cg * x_ji.transpose();
-                    *h += cg;
+                    g += cg * x_ji.transpose();
+                    h += cg;
                 }
+                *corrected = g * self.correction[i].transpose();
+                *own = h * 2.0 - g * self.gradient_sum[i];
             });
     }
 
-    /// Hourglass force on particle `m`, `-dU_hg/dx_m`, N (N/m in 2D), from the moments of this configuration.
+    /// Hourglass force on particle `m`, `-dU_hg/dx_m`, N (N/m in 2D), from the moments of this configuration
+    /// (what the stress pass adds, written out on its own).
     pub fn force_on(
         &self,
         m: usize,
         pairs: &ReferencePairs<D>,
         moments: &HourglassMoments<D>,
     ) -> Vector<D> {
-        let mut grad = moments.h[m] * 2.0 - moments.g[m] * self.gradient_sum[m];
-        for p in pairs.of(m) {
-            let i = p.j as usize;
-            // gt_im = B0_i^T g_im, and g_im = grad W(X_i - X_m) = -g_mi.
-            let gt_im = self.correction[i].transpose() * (-p.grad_w);
-            grad += moments.g[i] * gt_im * self.volume0[m];
-        }
-        -grad
+        pairs.of(m).iter().fold(moments.own_force(m), |f, p| {
+            f + moments.pair_force(p.j as usize, &p.grad_w, self.volume0[m])
+        })
     }
 
     /// `U_hg` of each body, J (J/m in 2D).

@@ -329,6 +329,12 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
     }
 
     fn stage_accelerations(&mut self) {
+        let mut moments = std::mem::take(&mut self.hourglass_moments);
+        if self.tl.hourglass > 0.0 {
+            let stiffness = self.hourglass_stiffness();
+            self.hourglass_inputs(&stiffness)
+                .moments(&self.pairs, &mut moments);
+        }
         let p = &self.particles;
         let inputs = TlForceInputs {
             position: &p.position,
@@ -339,26 +345,14 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             pk1_corrected: &self.pk1_corrected,
             body: &p.body,
             sound_speed: &self.sound_speed,
+            hourglass: (self.tl.hourglass > 0.0).then_some(&moments),
         };
         let settings = TlForceSettings {
             h: self.radii.h,
             viscosity: self.settings.viscosity,
         };
         internal_accelerations::<K, D>(&inputs, &self.pairs, &settings, &mut self.internal);
-        if self.tl.hourglass > 0.0 {
-            let stiffness = self.hourglass_stiffness();
-            let mut moments = std::mem::take(&mut self.hourglass_moments);
-            let mut internal = std::mem::take(&mut self.internal);
-            let inputs = self.hourglass_inputs(&stiffness);
-            inputs.moments(&self.pairs, &mut moments);
-            let (pairs, mass) = (&self.pairs, &self.particles.mass);
-            internal
-                .par_iter_mut()
-                .enumerate()
-                .for_each(|(i, a)| *a += inputs.force_on(i, pairs, &moments) / mass[i]);
-            self.internal = internal;
-            self.hourglass_moments = moments;
-        }
+        self.hourglass_moments = moments;
         if self.has_contact() {
             let mut contact = std::mem::take(&mut self.contact);
             penalty_accelerations::<K, D>(
