@@ -155,3 +155,51 @@ fn bad_input_exits_with_code_2() {
     assert_eq!(run(&["check", "--set", "gear_pair.surface_layers=1.5"]), 2);
     assert_eq!(run(&["check", "--set", "gear_pair.surface_layers=3"]), 0);
 }
+
+/// `reproduce` (coarse and short through `--set`) runs both schemes at the three speeds and writes each run's
+/// outputs, each scheme's overlaid figures and one report with a section per scheme.
+#[test]
+fn reproduce_writes_both_schemes_and_one_report() {
+    let out = temp_dir("reproduce");
+    let code = run(&[
+        "reproduce",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "discretization.spacing=0.4e-3",
+        "--set",
+        "solver.end_time=10e-6",
+    ]);
+    assert_eq!(code, 0);
+    for scheme in ["", "recommended"] {
+        let root = out.join(scheme);
+        for rpm in [60, 120, 240] {
+            let run = root.join(format!("paper-{rpm}rpm"));
+            for f in ["history.csv", "summary.json", "profile_10us.csv"] {
+                assert!(run.join(f).is_file(), "{}", run.join(f).display());
+            }
+        }
+        for f in [
+            "max_stress_vs_time.png",
+            "von_mises_waves.png",
+            "fields_10us.png",
+            "profile_10us.png",
+        ] {
+            assert!(
+                root.join("figures").join(f).is_file(),
+                "{scheme}/figures/{f}"
+            );
+        }
+    }
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("recommended/paper-60rpm/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(summary["formulation"], "total_lagrangian");
+    assert_eq!(summary["contact"], "penalty");
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("## The paper's scheme"), "{report}");
+    assert!(report.contains("## The recommended scheme"), "{report}");
+    assert_eq!(report.matches("Linearity of the peak von Mises").count(), 2);
+    let _ = std::fs::remove_dir_all(&out);
+}

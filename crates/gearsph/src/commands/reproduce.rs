@@ -1,4 +1,5 @@
-//! `gearsph reproduce`: the paper's study at 60, 120 and 240 rpm, its figures overlaid, and `report.md`.
+//! `gearsph reproduce`: the paper's study at 60, 120 and 240 rpm, its figures overlaid, and `report.md`; by
+//! default run twice, with the paper's scheme and with the scheme docs/validation.md recommends.
 
 use super::run_cmd::{command_line, embedded_case, print_result_line, set_threads};
 use crate::report::study_figures;
@@ -19,6 +20,10 @@ pub struct ReproduceArgs {
     /// The 3D variant (one tooth pair extruded over the face width); much more costly.
     #[arg(long = "3d")]
     pub three_d: bool,
+    /// Which scheme to run: the paper's (updated-Lagrangian, kernel-radius contact), the recommended one
+    /// (total-Lagrangian, penalty contact; docs/validation.md), or both.
+    #[arg(long, value_enum, default_value_t = Scheme::Both)]
+    pub scheme: Scheme,
     /// Override a key of every run's case (dotted path = TOML value); repeatable.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
@@ -30,16 +35,94 @@ pub struct ReproduceArgs {
     pub force: bool,
 }
 
+/// The schemes `reproduce` can run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Scheme {
+    /// The paper's: updated-Lagrangian SPH with the kernel-radius contact (eq. 13).
+    Paper,
+    /// Total-Lagrangian SPH with the penalty contact (docs/validation.md, "Formulations compared").
+    Recommended,
+    /// Both, the paper's first.
+    Both,
+}
+
+/// One scheme's runs: where they go, what they set, how the report names them.
+struct SchemeRuns {
+    title: &'static str,
+    /// Relative to `--out`.
+    subdir: &'static str,
+    overrides: &'static [&'static str],
+}
+
+const PAPER: SchemeRuns = SchemeRuns {
+    title: "The paper's scheme: updated-Lagrangian SPH, kernel-radius contact (eq. 13)",
+    subdir: "",
+    overrides: &[],
+};
+
+const RECOMMENDED: SchemeRuns = SchemeRuns {
+    title: "The recommended scheme: total-Lagrangian SPH, penalty contact",
+    subdir: "recommended",
+    overrides: &[
+        "solver.formulation=total_lagrangian",
+        "solver.contact=penalty",
+    ],
+};
+
+impl Scheme {
+    fn runs(self) -> Vec<SchemeRuns> {
+        match self {
+            Scheme::Paper => vec![PAPER],
+            Scheme::Recommended => vec![RECOMMENDED],
+            Scheme::Both => vec![PAPER, RECOMMENDED],
+        }
+    }
+}
+
 /// The three speeds of the paper.
 pub const SPEEDS_RPM: [f64; 3] = [60.0, 120.0, 240.0];
 
 /// Runs the study.
 pub fn reproduce_command(a: &ReproduceArgs) -> AppResult<()> {
     set_threads(a.threads)?;
-    let mut runs: Vec<(String, RunResult)> = Vec::new();
+    let mut report = String::from("# gearsph: Imin & Geni (2014) gear meshing impact study\n\n");
+    for (k, scheme) in a.scheme.runs().into_iter().enumerate() {
+        let out = a.out.join(scheme.subdir);
+        let runs = run_speeds(a, &scheme, &out)?;
+        if k == 0 {
+            report.push_str(&gear_pair_line(&runs));
+        }
+        study_figures(&runs, &out.join("figures"))?;
+        report.push_str(&report_section(
+            &scheme,
+            &runs,
+            &out.join("figures"),
+            &a.out,
+        ));
+    }
+    if a.scheme == Scheme::Both {
+        report.push_str(SCHEMES_NOTE);
+    }
+    crate::output::write_atomic(&a.out.join("report.md"), report.as_bytes())?;
+    println!("{report}");
+    println!("report in {}", a.out.join("report.md").display());
+    Ok(())
+}
+
+const SCHEMES_NOTE: &str = "\nWhich to read: the paper's scheme reproduces the paper's method; its contact stiffens as \
+more particle pairs engage, so its stresses grow faster than the speed. The recommended scheme is linear in the \
+speed, agrees with 3D at mid face width and resists the tensile instability (docs/validation.md).\n";
+
+/// The three speeds with one scheme, each run's outputs in `out/paper-<rpm>rpm/`.
+fn run_speeds(
+    a: &ReproduceArgs,
+    scheme: &SchemeRuns,
+    out: &std::path::Path,
+) -> AppResult<Vec<(String, RunResult)>> {
+    let mut runs = Vec::new();
     for rpm in SPEEDS_RPM {
         let name = format!("paper-{rpm:.0}rpm");
-        let mut overrides = Vec::new();
+        let mut overrides: Vec<String> = scheme.overrides.iter().map(|s| s.to_string()).collect();
         if a.three_d {
             overrides.push("domain.dimension=3".to_string());
             overrides.push("discretization.spacing=0.4e-3".to_string());
@@ -48,8 +131,8 @@ pub fn reproduce_command(a: &ReproduceArgs) -> AppResult<()> {
         }
         overrides.extend(a.set.iter().cloned());
         let case = embedded_case(&name, &overrides)?;
-        let dir = a.out.join(&name);
-        println!("running {name} ...");
+        let dir = out.join(&name);
+        println!("running {name} ({}) ...", scheme_label(scheme));
         let opts = RunOptions {
             out_dir: dir.clone(),
             force: a.force,
@@ -61,20 +144,42 @@ pub fn reproduce_command(a: &ReproduceArgs) -> AppResult<()> {
         print_result_line(&dir, &r.summary);
         runs.push((format!("{rpm:.0} rpm"), r));
     }
-    study_figures(&runs, &a.out.join("figures"))?;
-    let report = report_text(&runs);
-    crate::output::write_atomic(&a.out.join("report.md"), report.as_bytes())?;
-    println!("{}", report);
-    println!("figures in {}", a.out.join("figures").display());
-    Ok(())
+    Ok(runs)
 }
 
-fn report_text(runs: &[(String, RunResult)]) -> String {
+fn scheme_label(scheme: &SchemeRuns) -> &'static str {
+    if scheme.subdir.is_empty() {
+        "paper's scheme"
+    } else {
+        "recommended scheme"
+    }
+}
+
+/// One scheme's section of report.md: title, where its files are, the table.
+fn report_section(
+    scheme: &SchemeRuns,
+    runs: &[(String, RunResult)],
+    figures: &std::path::Path,
+    root: &std::path::Path,
+) -> String {
+    let relative = |p: &std::path::Path| {
+        p.strip_prefix(root)
+            .map(|r| r.display().to_string())
+            .unwrap_or_else(|_| p.display().to_string())
+    };
+    let mut s = format!("## {}\n\n", scheme.title);
+    if !scheme.overrides.is_empty() {
+        let _ = writeln!(s, "Case keys set: `{}`.\n", scheme.overrides.join("`, `"));
+    }
+    s.push_str(&report_text(runs));
+    let f = relative(figures);
+    let _ = writeln!(s, "\nFigures: `{f}/max_stress_vs_time.png` (Fig. 7), `{f}/von_mises_waves.png` (Fig. 8), `{f}/fields_10us.png` (Fig. 9), `{f}/profile_10us.png` (Fig. 10).\n");
+    s
+}
+
+/// The gear pair's data, from the first run's summary.
+fn gear_pair_line(runs: &[(String, RunResult)]) -> String {
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "# gearsph: Imin & Geni (2014) gear meshing impact study\n"
-    );
     if let Some(g) = runs.first().map(|r| &r.1.summary["gear_pair"]) {
         let _ = writeln!(
             s,
@@ -86,6 +191,11 @@ fn report_text(runs: &[(String, RunResult)]) -> String {
             g["driven_working_pitch_radius_m"].as_f64().unwrap_or(f64::NAN) * 1e3
         );
     }
+    s
+}
+
+fn report_text(runs: &[(String, RunResult)]) -> String {
+    let mut s = String::new();
     let _ = writeln!(s, "| speed | particles | steps | peak von Mises [MPa] | at [us] | peak contact force [N/m] | profile max [MPa] | at radius [mm] | distance from pitch circle [mm] |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
     let base = runs.first().map(|r| {
@@ -130,6 +240,5 @@ fn report_text(runs: &[(String, RunResult)]) -> String {
             );
         }
     }
-    let _ = writeln!(s, "\nFigures: `figures/max_stress_vs_time.png` (Fig. 7), `figures/von_mises_waves.png` (Fig. 8), `figures/fields_10us.png` (Fig. 9), `figures/profile_10us.png` (Fig. 10).");
     s
 }
