@@ -374,9 +374,10 @@ fn simple_body<const D: usize>(
                     w[0] * r[1] - w[1] * r[0],
                 ]
             };
+            let bending = b.cantilever_mode.map_or(0.0, |m| m.velocity_y(p[0]));
             vector::<D>(&[
                 b.velocity[0] + spin[0],
-                b.velocity[1] + spin[1],
+                b.velocity[1] + spin[1] + bending,
                 b.velocity[2] + spin[2],
             ])
         })

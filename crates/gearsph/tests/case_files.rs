@@ -584,6 +584,9 @@ fn malformed_bodies_name_the_offending_key() {
         (block("a", "materail = \"steel\""), vec!["body[0].materail", "did you mean `material`?"]),
         (block("a", "fixed = { min = [0.0, 0.0], max = [0.0, 0.01] }"), vec!["body[0].fixed.max = [0.0, 0.01]", "greater than"]),
         (block("a", "fixed = { min = [0.0, 0.0] }"), vec!["body[0].fixed.max: missing"]),
+        (block("a", "cantilever_mode = { root_x = 0.0, length = 0.0, tip_velocity = 1.0 }"), vec!["body[0].cantilever_mode.length = 0", "> 0"]),
+        (block("a", "cantilever_mode = { root_x = 0.0, length = 0.01 }"), vec!["body[0].cantilever_mode.tip_velocity: missing"]),
+        (block("a", "cantilever_mode = { root_x = 0.0, length = 0.01, tip_speed = 1.0, tip_velocity = 1.0 }"), vec!["body[0].cantilever_mode.tip_speed", "unknown key"]),
         (format!("{}{}", block("a", ""), block("a", "").replace("0.0, 0.0", "0.5, 0.5").replace("0.01, 0.01", "0.51, 0.51")), vec!["body[1].name = \"a\"", "already the name of body[0]"]),
         (format!("{}{}", block("a", ""), block("b", "").replace("[0.0, 0.0]", "[0.005, 0.005]").replace("[0.01, 0.01]", "[0.015, 0.015]")), vec!["body[1]", "\"b\" (rectangle) overlaps body[0] \"a\""]),
         (format!("[gear_pair]\n{}", block("driver", "").replace("[0.0, 0.0]", "[1.0, 1.0]").replace("[0.01, 0.01]", "[1.01, 1.01]")), vec!["body[0].name = \"driver\"", "reserved"]),
@@ -697,6 +700,7 @@ fn case_built_in_code_validates() {
         angular_velocity: [0.0; 3],
         rotation_center: [0.0; 3],
         fixed: None,
+        cantilever_mode: None,
     });
     let problems = c.validate();
     assert_eq!(problems.len(), 1, "{problems:?}");
@@ -852,4 +856,30 @@ proptest! {
             Err(e) => prop_assert!(!e.problems.is_empty()),
         }
     }
+}
+
+/// The oscillating plate's initial velocity: kL is the first root of cos(kL) cosh(kL) = -1, the mode is zero
+/// with zero slope at the clamp, equals `tip_velocity` at the free end, and nothing moves on the clamp side.
+#[test]
+fn cantilever_mode_is_the_clamped_free_first_mode() {
+    use gearsph::case::CantileverMode;
+    let kl = CantileverMode::KL;
+    assert!((kl.cos() * kl.cosh() + 1.0).abs() < 1e-12);
+    let m = CantileverMode {
+        root_x: 0.1,
+        length: 0.2,
+        tip_velocity: 0.57,
+    };
+    assert_eq!(m.velocity_y(0.05), 0.0);
+    assert!(m.velocity_y(0.1).abs() < 1e-15);
+    assert!(
+        m.velocity_y(0.1 + 1e-4).abs() < 1e-6 * 0.57,
+        "zero slope at the clamp"
+    );
+    assert!((m.velocity_y(0.3) - 0.57).abs() < 1e-12);
+    // The mode rises monotonically from the clamp to the tip.
+    let v: Vec<f64> = (0..=20)
+        .map(|k| m.velocity_y(0.1 + 0.01 * k as f64))
+        .collect();
+    assert!(v.windows(2).all(|w| w[1] > w[0]));
 }

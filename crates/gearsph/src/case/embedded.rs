@@ -11,7 +11,7 @@ pub struct EmbeddedCase {
     pub text: &'static str,
 }
 
-static CASES: [EmbeddedCase; 8] = [
+static CASES: [EmbeddedCase; 9] = [
     EmbeddedCase {
         name: "paper-60rpm",
         description: "Imin & Geni (2014), the paper's gear pair at 60 rpm (the default case)",
@@ -52,6 +52,11 @@ static CASES: [EmbeddedCase; 8] = [
         name: "rubber-rings",
         description: "colliding rubber rings (Gray, Monaghan & Swift 2001): total-Lagrangian with penalty contact",
         text: include_str!("../../../../cases/rubber-rings.toml"),
+    },
+    EmbeddedCase {
+        name: "oscillating-plate",
+        description: "cantilever plate in its first bending mode (Gray, Monaghan & Swift 2001): period against thin-plate theory",
+        text: include_str!("../../../../cases/oscillating-plate.toml"),
     },
 ];
 

@@ -504,6 +504,47 @@ pub struct BodySpec {
     pub rotation_center: Point,
     /// `fixed`: optional box of held particles. Default none.
     pub fixed: Option<FixedBox>,
+    /// `cantilever_mode`: optional initial velocity in the shape of a cantilever's first bending mode, added to
+    /// `velocity`. Default none.
+    pub cantilever_mode: Option<CantileverMode>,
+}
+
+/// `cantilever_mode = { root_x, length, tip_velocity }`: the initial velocity of the oscillating-plate benchmark
+/// (Gray, Monaghan & Swift 2001): `v_y = tip_velocity f(x - root_x) / f(length)` for `root_x <= x`, zero on the
+/// clamp side `x < root_x`, with the first mode of a clamped-free Euler-Bernoulli beam
+/// `f(s) = (cos kL + cosh kL)(cosh ks - cos ks) + (sin kL - sinh kL)(sinh ks - sin ks)`, `kL = 1.8751`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CantileverMode {
+    /// `root_x`: x of the clamped end, m.
+    pub root_x: f64,
+    /// `length`: free length L, m (> 0).
+    pub length: f64,
+    /// `tip_velocity`: v_y at the free end x = root_x + L, m/s.
+    pub tip_velocity: f64,
+}
+
+impl CantileverMode {
+    /// kL of the first mode of a clamped-free beam, the first root of `cos(kL) cosh(kL) = -1`.
+    pub const KL: f64 = 1.875_104_068_711_961;
+
+    /// The mode shape `f(s)` at distance `s` from the clamp (unnormalised).
+    pub fn shape(&self, s: f64) -> f64 {
+        let kl = Self::KL;
+        let ks = kl * s / self.length;
+        (kl.cos() + kl.cosh()) * (ks.cosh() - ks.cos())
+            + (kl.sin() - kl.sinh()) * (ks.sinh() - ks.sin())
+    }
+
+    /// Initial v_y at x: `tip_velocity f(x - root_x) / f(L)` on `root_x <= x <= root_x + L`, zero before the
+    /// root, the tip value beyond the free end.
+    pub fn velocity_y(&self, x: f64) -> f64 {
+        let s = (x - self.root_x).min(self.length);
+        if s < 0.0 {
+            0.0
+        } else {
+            self.tip_velocity * self.shape(s) / self.shape(self.length)
+        }
+    }
 }
 
 /// `[[probe]]`: a point where fields are interpolated.

@@ -717,6 +717,22 @@ fn body(
         }
         _ => None,
     };
+    let cantilever_mode = match t.table(p, "cantilever_mode") {
+        Ok(Some(mut f)) => {
+            let mut ok = true;
+            let root_x = f.required_number(p, "root_x", "x of the clamped end, m", 0.0, &mut ok);
+            let length = f.required_number(p, "length", "the free length, m", 1.0, &mut ok);
+            let tip_velocity =
+                f.required_number(p, "tip_velocity", "v_y at the free end, m/s", 0.0, &mut ok);
+            f.finish(p, &|_| None);
+            ok.then_some(CantileverMode {
+                root_x,
+                length,
+                tip_velocity,
+            })
+        }
+        _ => None,
+    };
     if !shape_ok {
         t.allow("center");
     }
@@ -729,6 +745,7 @@ fn body(
             angular_velocity,
             rotation_center,
             fixed,
+            cantilever_mode,
         },
         shape_ok,
     )

@@ -359,6 +359,18 @@ fn body(o: &mut Out, b: &BodySpec, dim: usize) {
             "m, held particles",
         );
     }
+    if let Some(m) = &b.cantilever_mode {
+        o.key(
+            "cantilever_mode",
+            format!(
+                "{{ root_x = {}, length = {}, tip_velocity = {} }}",
+                number(m.root_x),
+                number(m.length),
+                number(m.tip_velocity)
+            ),
+            "m, m, m/s: first bending mode as initial v_y",
+        );
+    }
 }
 
 #[cfg(test)]

@@ -268,6 +268,9 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
         if let Some(f) = &b.fixed {
             c.point_order(&format!("{key}.fixed"), f.min, f.max, dim);
         }
+        if let Some(m) = &b.cantilever_mode {
+            c.positive(format!("{key}.cantilever_mode.length"), m.length, "m");
+        }
         if unusable[i] {
             continue;
         }
@@ -533,10 +536,11 @@ pub(super) fn warnings(case: &Case) -> Vec<String> {
         }
     }
     if case.gear_pair.is_none()
-        && case
-            .bodies
-            .iter()
-            .all(|b| norm(b.velocity) == 0.0 && norm(b.angular_velocity) == 0.0)
+        && case.bodies.iter().all(|b| {
+            norm(b.velocity) == 0.0
+                && norm(b.angular_velocity) == 0.0
+                && b.cantilever_mode.is_none_or(|m| m.tip_velocity == 0.0)
+        })
     {
         w.push("no body moves at the start: nothing will happen".to_string());
     }

@@ -140,16 +140,33 @@ pub fn run_command(a: &RunArgs) -> AppResult<()> {
 
 /// One line about a finished run.
 pub fn print_result_line(dir: &std::path::Path, s: &serde_json::Value) {
+    let peak = s["peak_von_mises_pa"].as_f64().unwrap_or(0.0);
+    // MPa and microseconds for the gear cases; the benchmarks run for milliseconds to seconds at kPa.
+    let stress = if peak >= 1e5 {
+        format!("{:.2} MPa", peak * 1e-6)
+    } else {
+        format!("{:.2} kPa", peak * 1e-3)
+    };
     println!(
-        "{}: {} particles, {} steps in {:.1} s ({:.3e} particle-steps/s), peak von Mises {:.2} MPa at t = {:.3} us",
+        "{}: {} particles, {} steps in {:.1} s ({:.3e} particle-steps/s), peak von Mises {stress} at t = {}",
         dir.display(),
         s["particles"],
         s["steps"],
         s["wall_time_s"].as_f64().unwrap_or(0.0),
         s["particle_steps_per_second"].as_f64().unwrap_or(0.0),
-        s["peak_von_mises_pa"].as_f64().unwrap_or(0.0) * 1e-6,
-        s["peak_time_s"].as_f64().unwrap_or(0.0) * 1e6
+        time_label(s["peak_time_s"].as_f64().unwrap_or(0.0))
     );
+}
+
+/// A time in the unit that suits it: us below 1 ms, ms below 1 s, else s.
+fn time_label(t: f64) -> String {
+    if t < 1e-3 {
+        format!("{:.3} us", t * 1e6)
+    } else if t < 1.0 {
+        format!("{:.3} ms", t * 1e3)
+    } else {
+        format!("{t:.3} s")
+    }
 }
 
 /// Validates a case and prints the model and the run's cost.

@@ -1,0 +1,40 @@
+//! The embedded benchmark cases run through the application, checked against their analytical values.
+
+use gearsph::case::{embedded, Case};
+use gearsph::run::{run_case, RunOptions};
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("gearsph-bench-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// `oscillating-plate` as shipped (12 layers, 1.2 periods): the plate's mean v_y (history.csv, `plate.vy_m_s`)
+/// starts at its largest value and crosses zero at T/4 and 3T/4; thin-plate theory gives T = 0.2541 s, and the
+/// library test of the same plate measures +3.97% (docs/total-lagrangian.md). Within 5%.
+#[test]
+fn oscillating_plate_case_swings_at_the_thin_plate_period() {
+    let e = embedded::get("oscillating-plate").unwrap();
+    let case = Case::from_toml(e.text, e.name, &[]).unwrap();
+    let dir = temp_dir("plate");
+    let r = run_case(&case, &RunOptions::new(&dir)).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    let t = r.history.column("time_s").unwrap();
+    let vy = r.history.column("plate.vy_m_s").unwrap();
+    assert!(vy[0] > 0.0, "the plate starts swinging upwards");
+    let crossings: Vec<f64> = (1..t.len())
+        .filter(|&k| (vy[k - 1] > 0.0) != (vy[k] > 0.0))
+        .map(|k| t[k - 1] + (t[k] - t[k - 1]) * vy[k - 1] / (vy[k - 1] - vy[k]))
+        .collect();
+    assert!(crossings.len() >= 2, "{crossings:?}");
+    let period = 2.0 * (crossings[1] - crossings[0]);
+    let theory = 0.2541;
+    println!(
+        "oscillating-plate case: v_y crosses zero at {:.4} and {:.4} s, period {period:.4} s, thin-plate theory \
+         {theory} s, {:+.2}%",
+        crossings[0],
+        crossings[1],
+        100.0 * (period / theory - 1.0)
+    );
+    assert!((period / theory - 1.0).abs() < 0.05, "{period}");
+}
