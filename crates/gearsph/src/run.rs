@@ -473,6 +473,7 @@ fn history_columns(names: &[String], dim: usize) -> Vec<String> {
     c.extend([
         "min_body_distance_m".to_string(),
         "contact_width_m".to_string(),
+        "hourglass_energy_j".to_string(),
     ]);
     c
 }
@@ -497,8 +498,8 @@ fn probe_columns(dim: usize) -> Vec<String> {
 }
 
 impl<const D: usize> Recorder<D> {
-    /// Appends a history row (and the probe rows); `distance` and `width` are its last two columns,
-    /// `min_body_distance_m` and `contact_width_m`.
+    /// Appends a history row (and the probe rows); `distance` and `width` are its columns
+    /// `min_body_distance_m` and `contact_width_m`, followed by `hourglass_energy_j`.
     fn record_history(
         &mut self,
         solver: &impl Simulation<D>,
@@ -537,7 +538,7 @@ impl<const D: usize> Recorder<D> {
             let v = b.com_velocity();
             row.extend(v.iter().copied());
         }
-        row.extend([distance, width]);
+        row.extend([distance, width, solver.hourglass_energy()]);
         for b in &stats {
             if b.max_von_mises > self.peak.0 {
                 self.peak = (b.max_von_mises, solver.time(), b.max_von_mises_position);

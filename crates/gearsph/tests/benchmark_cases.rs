@@ -11,7 +11,8 @@ fn temp_dir(name: &str) -> std::path::PathBuf {
 
 /// `oscillating-plate` as shipped (12 layers, 1.2 periods): the plate's mean v_y (history.csv, `plate.vy_m_s`)
 /// starts at its largest value and crosses zero at T/4 and 3T/4; thin-plate theory gives T = 0.2541 s, and the
-/// library test of the same plate measures +3.97% (docs/total-lagrangian.md). Within 5%.
+/// library test of the same plate measures +3.97% (docs/total-lagrangian.md). Within 5%. With viscosity off the
+/// energy in history.csv, kinetic + strain + hourglass, stays within 1% of its start.
 #[test]
 fn oscillating_plate_case_swings_at_the_thin_plate_period() {
     let e = embedded::get("oscillating-plate").unwrap();
@@ -37,4 +38,19 @@ fn oscillating_plate_case_swings_at_the_thin_plate_period() {
         100.0 * (period / theory - 1.0)
     );
     assert!((period / theory - 1.0).abs() < 0.05, "{period}");
+    let column = |n: &str| r.history.column(n).unwrap();
+    let (kinetic, strain, hourglass) = (
+        column("kinetic_energy_j"),
+        column("strain_energy_j"),
+        column("hourglass_energy_j"),
+    );
+    let total: Vec<f64> = (0..t.len())
+        .map(|k| kinetic[k] + strain[k] + hourglass[k])
+        .collect();
+    let drift = total
+        .iter()
+        .map(|e| (e / total[0] - 1.0).abs())
+        .fold(0.0, f64::max);
+    println!("largest energy deviation {:.3}%", 100.0 * drift);
+    assert!(drift < 0.01, "{drift}");
 }

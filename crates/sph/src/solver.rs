@@ -718,6 +718,11 @@ pub trait Simulation<const D: usize> {
     fn nominal_dt(&self) -> Real;
     /// Which particles felt a force from another body in the last step.
     fn in_contact(&self) -> Vec<bool>;
+    /// Energy held by the hourglass control, J (J/m in 2D): part of the conserved total of a formulation whose
+    /// hourglass control has a potential; 0 for one without hourglass control.
+    fn hourglass_energy(&self) -> Real {
+        0.0
+    }
 }
 
 impl<K: Kernel, const D: usize> Simulation<D> for Solver<K, D> {

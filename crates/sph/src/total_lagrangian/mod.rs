@@ -557,6 +557,9 @@ impl<K: Kernel, const D: usize> Simulation<D> for TotalLagrangianSolver<K, D> {
             .map(|c| *c != Vector::<D>::zeros())
             .collect()
     }
+    fn hourglass_energy(&self) -> Real {
+        TotalLagrangianSolver::hourglass_energy(self).iter().sum()
+    }
 }
 
 fn check_tl_settings(tl: &TlSettings) -> Result<(), SphError> {
