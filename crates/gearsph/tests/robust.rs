@@ -202,7 +202,7 @@ fn injected_nan_fails_with_exit_3_and_keeps_the_last_good_state() {
         .lines()
         .next()
         .unwrap()
-        .ends_with(",min_body_distance_m,contact_width_m"));
+        .ends_with(",min_body_distance_m,contact_width_m,hourglass_energy_j"));
     // The last snapshot is the state after step 30, complete and finite.
     let last = s["last_snapshot"].as_str().unwrap();
     let fields = check_vtu(&dir.join(last)).unwrap();

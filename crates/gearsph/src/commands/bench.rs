@@ -1,9 +1,23 @@
 //! `gearsph bench`: solver throughput in particle-steps per second on steel blocks (two touching blocks closing
-//! at 1 m/s, the paper's settings: cubic spline, h = 1.2 dx, CSPM, Jaumann, viscosity, artificial stress).
+//! at 1 m/s, the paper's settings: cubic spline, h = 1.2 dx, CSPM, Jaumann, viscosity, artificial stress; or the
+//! total-Lagrangian solver with its default hourglass control and penalty contact).
 
 use crate::AppResult;
-use sph::{BodySetup, CubicSpline, ElasticMaterial, Solver, SolverSettings, StressState, Vector};
+use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
+use sph::{
+    BodySetup, CubicSpline, ElasticMaterial, Simulation, Solver, SolverSettings, StressState,
+    Vector,
+};
 use std::time::Instant;
+
+/// The solver `gearsph bench` measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum BenchFormulation {
+    /// The paper's updated-Lagrangian solver with the kernel-radius contact.
+    UpdatedLagrangian,
+    /// The total-Lagrangian solver with the penalty contact.
+    TotalLagrangian,
+}
 
 /// Arguments of `gearsph bench`.
 #[derive(Debug, clap::Args)]
@@ -14,6 +28,9 @@ pub struct BenchArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Which solver to measure.
+    #[arg(long, value_enum, default_value_t = BenchFormulation::UpdatedLagrangian)]
+    pub formulation: BenchFormulation,
 }
 
 fn blocks<const D: usize>(per_block: [usize; 3], dx: f64) -> Vec<BodySetup<D>> {
@@ -48,23 +65,46 @@ fn blocks<const D: usize>(per_block: [usize; 3], dx: f64) -> Vec<BodySetup<D>> {
         .collect()
 }
 
-fn measure<const D: usize>(label: &str, per_block: [usize; 3], steps: u64) -> AppResult<()> {
+fn measure<const D: usize>(
+    label: &str,
+    per_block: [usize; 3],
+    steps: u64,
+    formulation: BenchFormulation,
+) -> AppResult<()> {
     let dx = 1e-4;
     let mut settings = SolverSettings::paper(dx);
     if D == 3 {
         settings.stress_state = StressState::ThreeD;
     }
-    let mut solver = Solver::<CubicSpline, D>::new(settings, blocks::<D>(per_block, dx))
-        .map_err(|e| crate::AppError::bad_input(e.to_string()))?;
+    let bodies = blocks::<D>(per_block, dx);
+    let setup = |e: sph::SphError| crate::AppError::bad_input(e.to_string());
+    match formulation {
+        BenchFormulation::UpdatedLagrangian => time_steps(
+            label,
+            Solver::<CubicSpline, D>::new(settings, bodies).map_err(setup)?,
+            steps,
+        ),
+        BenchFormulation::TotalLagrangian => time_steps(
+            label,
+            TotalLagrangianSolver::<CubicSpline, D>::new(settings, bodies, TlSettings::default())
+                .map_err(setup)?,
+            steps,
+        ),
+    }
+}
+
+/// One warm-up step, then `steps` timed ones.
+fn time_steps<const D: usize>(
+    label: &str,
+    mut solver: impl Simulation<D>,
+    steps: u64,
+) -> AppResult<()> {
     let n = solver.particles().len();
-    solver
-        .step()
-        .map_err(|e| crate::AppError::SimulationFailed(e.to_string()))?;
+    let failed = |e: sph::SphError| crate::AppError::SimulationFailed(e.to_string());
+    solver.step().map_err(failed)?;
     let t0 = Instant::now();
     for _ in 0..steps {
-        solver
-            .step()
-            .map_err(|e| crate::AppError::SimulationFailed(e.to_string()))?;
+        solver.step().map_err(failed)?;
     }
     let wall = t0.elapsed().as_secs_f64();
     println!(
@@ -78,8 +118,8 @@ fn measure<const D: usize>(label: &str, per_block: [usize; 3], steps: u64) -> Ap
 /// Runs the benchmark.
 pub fn bench_command(a: &BenchArgs) -> AppResult<()> {
     super::run_cmd::set_threads(a.threads)?;
-    measure::<2>("2D 10k", [50, 100, 1], a.steps)?;
-    measure::<2>("2D 100k", [160, 313, 1], a.steps)?;
-    measure::<3>("3D 100k", [23, 46, 46], a.steps)?;
+    measure::<2>("2D 10k", [50, 100, 1], a.steps, a.formulation)?;
+    measure::<2>("2D 100k", [160, 313, 1], a.steps, a.formulation)?;
+    measure::<3>("3D 100k", [23, 46, 46], a.steps, a.formulation)?;
     Ok(())
 }
