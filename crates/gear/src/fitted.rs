@@ -9,6 +9,7 @@
 //! length between (round(length / dx) intervals); beyond the layers the lattice of [`Gear::particles`] keeps the
 //! nodes at least (layers + [`FITTED_LATTICE_OFFSET`]) dx from the outline.
 
+use crate::arc_length::ArcLength;
 use crate::error::{mm, GearError};
 use crate::gear::{rotate, Gear};
 use crate::outline::Teeth;
@@ -68,33 +69,11 @@ fn circle_node(radius: f64, psi: f64) -> Node {
 
 /// Samples `f` on [t0, t1] with both ends, evenly in arc length, at most `h` apart.
 fn sample_curve(f: impl Fn(f64) -> Node, t0: f64, t1: f64, h: f64) -> Vec<Node> {
-    let params: Vec<f64> = (0..=LENGTH_SAMPLES)
-        .map(|k| t0 + (t1 - t0) * k as f64 / LENGTH_SAMPLES as f64)
-        .collect();
-    let mut lengths = Vec::with_capacity(params.len());
-    let mut total = 0.0;
-    let mut prev = f(t0).p;
-    for &t in &params {
-        let p = f(t).p;
-        total += dist(p, prev);
-        lengths.push(total);
-        prev = p;
-    }
+    let table = ArcLength::new(|t| f(t).p, t0, t1, LENGTH_SAMPLES);
+    let total = table.total();
     let n = ((total / h).ceil() as usize).max(1);
     (0..=n)
-        .map(|k| {
-            let target = total * k as f64 / n as f64;
-            let seg = lengths
-                .partition_point(|&l| l < target)
-                .clamp(1, params.len() - 1);
-            let (l0, l1) = (lengths[seg - 1], lengths[seg]);
-            let w = if l1 > l0 {
-                ((target - l0) / (l1 - l0)).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            f(params[seg - 1] + w * (params[seg] - params[seg - 1]))
-        })
+        .map(|k| f(table.parameter_at(total * k as f64 / n as f64)))
         .collect()
 }
 

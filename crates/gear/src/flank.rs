@@ -1,5 +1,6 @@
 //! Points along one flank of tooth 0, root to tip, for reading a field along the tooth profile.
 
+use crate::arc_length::ArcLength;
 use crate::gear::{CurvePoint, Flank, Gear};
 
 /// Samples per curve piece used to measure arc length (chord sum of the exact curve; the relative error of the
@@ -40,19 +41,8 @@ impl Gear {
                 self.involute_point(d0 + (d1 - d0) * (t - 1.0))
             }
         };
-        let samples = 2 * ARC_LENGTH_SAMPLES;
-        let params: Vec<f64> = (0..=samples)
-            .map(|k| 2.0 * k as f64 / samples as f64)
-            .collect();
-        let mut lengths = Vec::with_capacity(params.len());
-        let mut total = 0.0;
-        let mut prev = eval(0.0).p;
-        for &t in &params {
-            let p = eval(t).p;
-            total += (p[0] - prev[0]).hypot(p[1] - prev[1]);
-            lengths.push(total);
-            prev = p;
-        }
+        let table = ArcLength::new(|t| eval(t).p, 0.0, 2.0, 2 * ARC_LENGTH_SAMPLES);
+        let total = table.total();
         (0..n)
             .map(|k| {
                 let target = if n == 1 {
@@ -60,16 +50,7 @@ impl Gear {
                 } else {
                     total * k as f64 / (n - 1) as f64
                 };
-                let seg = lengths
-                    .partition_point(|&l| l < target)
-                    .clamp(1, params.len() - 1);
-                let (l0, l1) = (lengths[seg - 1], lengths[seg]);
-                let w = if l1 > l0 {
-                    ((target - l0) / (l1 - l0)).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                let t = params[seg - 1] + w * (params[seg] - params[seg - 1]);
+                let t = table.parameter_at(target);
                 let c = eval(t).on(flank);
                 FlankPoint {
                     point: [c.p[0] - inset * c.normal[0], c.p[1] - inset * c.normal[1]],

@@ -12,6 +12,7 @@
 //! Units are SI (metres, radians); the gear frame has its centre at the origin and tooth 0 centred on +y.
 #![warn(missing_docs)]
 
+mod arc_length;
 mod error;
 pub mod export;
 mod fitted;

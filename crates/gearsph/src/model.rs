@@ -2,7 +2,7 @@
 //! lattice), initial and boundary conditions, probes, and the solver settings. One validated conversion.
 
 use crate::case::{
-    Case, ContactModel, ContactPoint, Correction, DrivenFixed, Formulation, GearPairSpec, Plane,
+    Case, ContactModel, ContactPoint, Correction, DrivenFixed, Formulation, GearPairSpec,
     StressRate, TeethModelled,
 };
 use crate::{AppError, AppResult};
@@ -10,7 +10,7 @@ use sph::equations::artificial_stress::ArtificialStress;
 use sph::equations::penalty::PenaltySettings;
 use sph::equations::viscosity::ArtificialViscosity;
 use sph::total_lagrangian::TlSettings;
-use sph::{BodySetup, ElasticMaterial, SolverSettings, StressState, Vector};
+use sph::{BodySetup, ElasticMaterial, SolverSettings, Vector};
 
 /// The gear pair of a model: geometry, placement and the driven flank line for the tooth-profile stress.
 #[derive(Debug, Clone)]
@@ -56,11 +56,7 @@ fn material(case: &Case, name: &str, key: &str) -> AppResult<ElasticMaterial> {
             "{key} = \"{name}\": no such material (define it in a [[material]] table)"
         ))
     })?;
-    Ok(ElasticMaterial {
-        density: m.density,
-        youngs_modulus: m.youngs_modulus,
-        poisson_ratio: m.poisson_ratio,
-    })
+    Ok(m.elastic())
 }
 
 /// The penalty contact of a case (`solver.penalty`); the modulus is filled in by the solvers from the bodies.
@@ -87,7 +83,7 @@ pub fn total_lagrangian_settings(case: &Case) -> Option<TlSettings> {
 /// Converts the case's numerical options into solver settings. `penalty` is set for the updated-Lagrangian
 /// formulation with `contact = "penalty"`; the total-Lagrangian solver takes its contact from
 /// [`total_lagrangian_settings`] and gets `penalty: None` here.
-pub fn solver_settings(case: &Case, dim: usize) -> AppResult<SolverSettings> {
+pub fn solver_settings(case: &Case) -> AppResult<SolverSettings> {
     let s = &case.solver;
     if s.formulation == Formulation::TotalLagrangian && s.contact != ContactModel::Penalty {
         return Err(AppError::bad_input(
@@ -102,11 +98,7 @@ pub fn solver_settings(case: &Case, dim: usize) -> AppResult<SolverSettings> {
         smoothing_ratio: d.smoothing_ratio,
         contact_radius: d.contact_radius,
         cfl: s.cfl,
-        stress_state: match (dim, case.domain.plane) {
-            (3, _) => StressState::ThreeD,
-            (_, Plane::Strain) => StressState::PlaneStrain,
-            (_, Plane::Stress) => StressState::PlaneStress,
-        },
+        stress_state: case.stress_state(),
         correction: s.correction == Correction::Cspm,
         jaumann: s.stress_rate == StressRate::Jaumann,
         viscosity: (av.alpha > 0.0 || av.beta > 0.0).then_some(ArtificialViscosity {
@@ -131,7 +123,7 @@ fn vector<const D: usize>(p: &[f64]) -> Vector<D> {
 
 /// Builds the model of a case in dimension `D` (which must be the case's dimension).
 pub fn build<const D: usize>(case: &Case) -> AppResult<Model<D>> {
-    let settings = solver_settings(case, D)?;
+    let settings = solver_settings(case)?;
     let dx = case.discretization.spacing;
     let mut bodies = Vec::new();
     let mut gear_model = None;

@@ -179,12 +179,7 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
                 }
             }
             let m = body.material;
-            let hooke = HookeConstants {
-                lambda: m.effective_lambda(settings.stress_state),
-                mu: m.shear_modulus(),
-                lambda_3d: m.lame_lambda(),
-                state: settings.stress_state,
-            };
+            let hooke = HookeConstants::of(&m, settings.stress_state);
             infos.push(BodyInfo {
                 name: body.name.clone(),
                 material: m,

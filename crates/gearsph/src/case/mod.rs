@@ -271,26 +271,13 @@ impl Material {
         }
     }
 
-    /// Shear modulus mu = E / (2 (1 + nu)), Pa.
-    pub fn shear_modulus(&self) -> f64 {
-        self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
-    }
-
-    /// Lame's first parameter lambda = E nu / ((1 + nu)(1 - 2 nu)), Pa.
-    pub fn lame_lambda(&self) -> f64 {
-        let nu = self.poisson_ratio;
-        self.youngs_modulus * nu / ((1.0 + nu) * (1.0 - 2.0 * nu))
-    }
-
-    /// P-wave speed c = sqrt((lambda + 2 mu) / rho) in plane strain and 3D, m/s (5936 m/s for steel).
-    pub fn p_wave_speed(&self) -> f64 {
-        ((self.lame_lambda() + 2.0 * self.shear_modulus()) / self.density).sqrt()
-    }
-
-    /// P-wave speed in plane stress, c = sqrt(E / (rho (1 - nu^2))), m/s.
-    pub fn p_wave_speed_plane_stress(&self) -> f64 {
-        (self.youngs_modulus / (self.density * (1.0 - self.poisson_ratio * self.poisson_ratio)))
-            .sqrt()
+    /// The solver's material (density and elastic constants; wave speeds and Lame constants are its methods).
+    pub fn elastic(&self) -> sph::ElasticMaterial {
+        sph::ElasticMaterial {
+            density: self.density,
+            youngs_modulus: self.youngs_modulus,
+            poisson_ratio: self.poisson_ratio,
+        }
     }
 }
 
@@ -667,6 +654,15 @@ impl Case {
         self.domain.dimension.count()
     }
 
+    /// How the solver treats the out-of-plane direction: 3D, or plane strain / stress (`domain.plane`) in 2D.
+    pub fn stress_state(&self) -> sph::StressState {
+        match (self.domain.dimension, self.domain.plane) {
+            (Dimension::Three, _) => sph::StressState::ThreeD,
+            (Dimension::Two, Plane::Strain) => sph::StressState::PlaneStrain,
+            (Dimension::Two, Plane::Stress) => sph::StressState::PlaneStress,
+        }
+    }
+
     /// The output directory: `output.dir`, or `out/<stem>` when the case does not set one.
     pub fn output_dir(&self, stem: &str) -> PathBuf {
         match &self.output.dir {
@@ -842,7 +838,14 @@ mod tests {
 
     #[test]
     fn steel_p_wave_speed_is_5936() {
-        assert!((Material::steel().p_wave_speed() - 5936.0).abs() < 1.0);
+        assert!(
+            (Material::steel()
+                .elastic()
+                .p_wave_speed(sph::StressState::PlaneStrain)
+                - 5936.0)
+                .abs()
+                < 1.0
+        );
     }
 
     #[test]

@@ -518,10 +518,7 @@ pub(super) fn warnings(case: &Case) -> Vec<String> {
             ));
         }
         if let Some(m) = case.material(&g.material) {
-            let c = match (case.domain.dimension, case.domain.plane) {
-                (Dimension::Two, Plane::Stress) => m.p_wave_speed_plane_stress(),
-                _ => m.p_wave_speed(),
-            };
+            let c = m.elastic().p_wave_speed(case.stress_state());
             let crossings = c * s.end_time / (g.module * f64::from(g.driver.teeth));
             if crossings > MAX_WAVE_CROSSINGS {
                 w.push(format!(

@@ -49,6 +49,8 @@ pub enum Scheme {
 /// One scheme's runs: where they go, what they set, how the report names them.
 struct SchemeRuns {
     title: &'static str,
+    /// What the progress lines call it.
+    label: &'static str,
     /// Relative to `--out`.
     subdir: &'static str,
     overrides: &'static [&'static str],
@@ -56,12 +58,14 @@ struct SchemeRuns {
 
 const PAPER: SchemeRuns = SchemeRuns {
     title: "The paper's scheme: updated-Lagrangian SPH, kernel-radius contact (eq. 13)",
+    label: "paper's scheme",
     subdir: "",
     overrides: &[],
 };
 
 const RECOMMENDED: SchemeRuns = SchemeRuns {
     title: "The recommended scheme: total-Lagrangian SPH, penalty contact",
+    label: "recommended scheme",
     subdir: "recommended",
     overrides: &[
         "solver.formulation=total_lagrangian",
@@ -132,7 +136,7 @@ fn run_speeds(
         overrides.extend(a.set.iter().cloned());
         let case = embedded_case(&name, &overrides)?;
         let dir = out.join(&name);
-        println!("running {name} ({}) ...", scheme_label(scheme));
+        println!("running {name} ({}) ...", scheme.label);
         let opts = RunOptions {
             out_dir: dir.clone(),
             force: a.force,
@@ -145,14 +149,6 @@ fn run_speeds(
         runs.push((format!("{rpm:.0} rpm"), r));
     }
     Ok(runs)
-}
-
-fn scheme_label(scheme: &SchemeRuns) -> &'static str {
-    if scheme.subdir.is_empty() {
-        "paper's scheme"
-    } else {
-        "recommended scheme"
-    }
 }
 
 /// One scheme's section of report.md: title, where its files are, the table.

@@ -6,7 +6,7 @@
 //! `D = (L + L^T)/2`, `Omega = (L - L^T)/2`, `L_ab = d v_a / d x_b`. The spin terms (Jaumann rate) make the update
 //! objective: a rigid rotation rotates the stress and creates none.
 
-use crate::material::StressState;
+use crate::material::{ElasticMaterial, StressState};
 use crate::math::{Matrix, Real};
 
 /// Elastic constants used by the stress update.
@@ -20,6 +20,18 @@ pub struct HookeConstants {
     pub lambda_3d: Real,
     /// How the out-of-plane direction is treated.
     pub state: StressState,
+}
+
+impl HookeConstants {
+    /// The constants of material `m` in stress state `state`.
+    pub fn of(m: &ElasticMaterial, state: StressState) -> Self {
+        HookeConstants {
+            lambda: m.effective_lambda(state),
+            mu: m.shear_modulus(),
+            lambda_3d: m.lame_lambda(),
+            state,
+        }
+    }
 }
 
 /// Rate of the stress tensor and of sigma_zz for a velocity gradient `l` at stress `sigma`.
@@ -94,16 +106,9 @@ pub fn full_3d<const D: usize>(sigma: &Matrix<D>, sigma_zz: Real) -> ([Real; 6],
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::material::ElasticMaterial;
 
     fn steel(state: StressState) -> HookeConstants {
-        let m = ElasticMaterial::STEEL;
-        HookeConstants {
-            lambda: m.effective_lambda(state),
-            mu: m.shear_modulus(),
-            lambda_3d: m.lame_lambda(),
-            state,
-        }
+        HookeConstants::of(&ElasticMaterial::STEEL, state)
     }
 
     #[test]

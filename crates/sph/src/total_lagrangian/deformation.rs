@@ -102,13 +102,7 @@ mod tests {
     use crate::material::ElasticMaterial;
 
     fn steel(state: StressState) -> HookeConstants {
-        let m = ElasticMaterial::STEEL;
-        HookeConstants {
-            lambda: m.effective_lambda(state),
-            mu: m.shear_modulus(),
-            lambda_3d: m.lame_lambda(),
-            state,
-        }
+        HookeConstants::of(&ElasticMaterial::STEEL, state)
     }
 
     #[test]
@@ -163,7 +157,7 @@ mod tests {
             .map(|k| Vector::<2>::new(k as Real * dx, 0.0))
             .collect();
         let volume = vec![dx * dx; 5];
-        let pairs = ReferencePairs::build::<CubicSpline>(&reference, &[0; 5], 1.2 * dx);
+        let pairs = ReferencePairs::build::<CubicSpline>(&reference, &[0; 5], &volume, 1.2 * dx);
         let correction = reference_corrections(&reference, &volume, &pairs);
         assert_eq!(
             correction[2],

@@ -28,7 +28,7 @@
 //! are conserved; with viscosity off the total energy, elastic + hourglass + kinetic, is conserved to the
 //! integrator's accuracy.
 
-use super::reference::ReferencePairs;
+use super::reference::{ReferencePair, ReferencePairs};
 use crate::math::{Matrix, Real, Vector};
 use rayon::prelude::*;
 
@@ -95,11 +95,10 @@ pub fn corrected_gradient_sums<const D: usize>(
 }
 
 impl<'a, const D: usize> HourglassInputs<'a, D> {
-    /// `c_ij = alpha E V0_i V0_j W0_ij / |X_ji|^2` for the pair with reference kernel value `w`.
+    /// `c_ij = alpha E V0_i V0_j W0_ij / |X_ji|^2` of particle `i`'s pair `p`.
     #[inline]
-    fn coefficient(&self, i: usize, j: usize, w: Real, reference_ji: &Vector<D>) -> Real {
-        self.stiffness[self.body[i] as usize] * self.volume0[i] * self.volume0[j] * w
-            / reference_ji.norm_squared()
+    fn coefficient(&self, i: usize, p: &ReferencePair<D>) -> Real {
+        self.stiffness[self.body[i] as usize] * p.hourglass_weight
     }
 
     /// `gamma_ij = (F_i + F_j)/2 X_ji - x_ji`, written as `((F_i - I) + (F_j - I))/2 X_ji - (u_j - u_i)` so
@@ -126,7 +125,7 @@ impl<'a, const D: usize> HourglassInputs<'a, D> {
                 for p in pairs.of(i) {
                     let j = p.j as usize;
                     let x_ji = self.reference[j] - self.reference[i];
-                    let cg = self.deviation(i, j, &x_ji) * self.coefficient(i, j, p.w, &x_ji);
+                    let cg = self.deviation(i, j, &x_ji) * self.coefficient(i, p);
                     g += cg * x_ji.transpose();
                     h += cg;
                 }
@@ -158,8 +157,7 @@ impl<'a, const D: usize> HourglassInputs<'a, D> {
                 .map(|p| {
                     let j = p.j as usize;
                     let x_ji = self.reference[j] - self.reference[i];
-                    0.5 * self.coefficient(i, j, p.w, &x_ji)
-                        * self.deviation(i, j, &x_ji).norm_squared()
+                    0.5 * self.coefficient(i, p) * self.deviation(i, j, &x_ji).norm_squared()
                 })
                 .sum();
             e[self.body[i] as usize] += u;
@@ -192,7 +190,7 @@ mod tests {
             .collect();
         let volume = vec![dx * dx; 20];
         let body = vec![0u16; 20];
-        let pairs = ReferencePairs::build::<CubicSpline>(&reference, &body, 1.3 * dx);
+        let pairs = ReferencePairs::build::<CubicSpline>(&reference, &body, &volume, 1.3 * dx);
         let correction = reference_corrections(&reference, &volume, &pairs);
         let gradient_sum = corrected_gradient_sums(&volume, &pairs, &correction);
         Block {

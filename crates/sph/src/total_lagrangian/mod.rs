@@ -125,7 +125,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         let n = particles.len();
         let reference = particles.position.clone();
         let volume0: Vec<Real> = (0..n).map(|i| particles.volume(i)).collect();
-        let pairs = ReferencePairs::build::<K>(&reference, &particles.body, radii.h);
+        let pairs = ReferencePairs::build::<K>(&reference, &particles.body, &volume0, radii.h);
         let correction = reference_corrections(&reference, &volume0, &pairs);
         let gradient_sum = corrected_gradient_sums(&volume0, &pairs, &correction);
         let contact = tl.contact.with_modulus_of(

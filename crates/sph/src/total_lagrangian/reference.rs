@@ -19,8 +19,9 @@ pub struct ReferencePair<const D: usize> {
     pub j: u32,
     /// `g_ij = grad_X W(X_i - X_j, h)`, uncorrected, 1/m^(D+1).
     pub grad_w: Vector<D>,
-    /// `W(|X_i - X_j|, h)`, 1/m^D.
-    pub w: Real,
+    /// `V0_i V0_j W(|X_i - X_j|, h) / |X_i - X_j|^2`, m^(D-2): the pair's hourglass-control weight
+    /// ([`super::hourglass`]) without the body's `alpha E`; constant, as everything here.
+    pub hourglass_weight: Real,
 }
 
 /// The pairs of every particle within its own body in the reference configuration (a flat list, offsets +
@@ -32,8 +33,14 @@ pub struct ReferencePairs<const D: usize> {
 }
 
 impl<const D: usize> ReferencePairs<D> {
-    /// The pairs of the same body closer than the support `2h` of kernel `K` at the reference positions.
-    pub fn build<K: Kernel>(reference: &[Vector<D>], body: &[u16], h: Real) -> Self {
+    /// The pairs of the same body closer than the support `2h` of kernel `K` at the reference positions, with
+    /// the reference volumes `volume`.
+    pub fn build<K: Kernel>(
+        reference: &[Vector<D>],
+        body: &[u16],
+        volume: &[Real],
+        h: Real,
+    ) -> Self {
         let list = NeighbourList::build(reference, K::SUPPORT * h);
         let per_particle: Vec<Vec<ReferencePair<D>>> = (0..reference.len())
             .into_par_iter()
@@ -47,7 +54,8 @@ impl<const D: usize> ReferencePairs<D> {
                         ReferencePair {
                             j,
                             grad_w: x_ij * (K::dw_dr::<D>(r, h) / r),
-                            w: K::w::<D>(r, h),
+                            hourglass_weight: volume[i] * volume[j as usize] * K::w::<D>(r, h)
+                                / (r * r),
                         }
                     })
                     .collect()
