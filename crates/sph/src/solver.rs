@@ -138,6 +138,10 @@ pub struct Solver<K: Kernel, const D: usize> {
     pub(crate) acc: Vec<Acceleration<D>>,
     pub(crate) art: Vec<Matrix<D>>,
     pub(crate) clock: TimeStepControl,
+    /// The stable step of the penalty contact (infinite without it or with one body), s; set once.
+    pub(crate) contact_dt: Real,
+    /// Scratch for the penalty contact's accelerations.
+    pub(crate) penalty_acc: Vec<Vector<D>>,
     pub(crate) time: Real,
     pub(crate) step: u64,
     pub(crate) rebuilds: u64,
@@ -247,11 +251,14 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
             kin: vec![zero_kin; n],
             acc: vec![zero_acc; n],
             art: Vec::new(),
+            contact_dt: Real::INFINITY,
+            penalty_acc: Vec::new(),
             time: 0.0,
             step: 0,
             rebuilds: 0,
             kernel: PhantomData,
         };
+        solver.contact_dt = solver.penalty_dt();
         solver.rebuild_neighbours();
         let detected = detect_surface(
             &solver.particles,
@@ -349,10 +356,11 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
             .filter(|(_, &fixed)| !fixed)
             .map(|((v, a), _)| (v.norm(), a.total.norm()))
             .reduce(|| (0.0, 0.0), |x, y| (x.0.max(y.0), x.1.max(y.1)));
-        self.clock.dt(c_max, v_max, a_max).min(self.penalty_dt())
+        self.clock.dt(c_max, v_max, a_max).min(self.contact_dt)
     }
 
-    /// The stable time step of the penalty contact (infinite without it or with one body), s.
+    /// The stable time step of the penalty contact (infinite without it or with one body), s: constant, from
+    /// the settings and the lightest particle.
     fn penalty_dt(&self) -> Real {
         match &self.settings.penalty {
             Some(pc) if self.bodies.len() > 1 => {
@@ -524,21 +532,26 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
             &settings,
             &mut out,
         );
-        if let Some(pc) = &self.settings.penalty {
-            let mut contact = vec![Vector::<D>::zeros(); out.len()];
-            penalty_accelerations::<K, D>(
-                &self.fields(),
-                &self.neighbours,
-                pc,
-                self.settings.spacing,
-                &mut contact,
-            );
-            out.par_iter_mut()
-                .zip(contact.par_iter())
-                .for_each(|(a, c)| {
-                    a.total += c;
-                    a.contact += c;
-                });
+        match &self.settings.penalty {
+            Some(pc) if self.bodies.len() > 1 => {
+                let mut contact = std::mem::take(&mut self.penalty_acc);
+                contact.resize(out.len(), Vector::<D>::zeros());
+                penalty_accelerations::<K, D>(
+                    &self.fields(),
+                    &self.neighbours,
+                    pc,
+                    self.settings.spacing,
+                    &mut contact,
+                );
+                out.par_iter_mut()
+                    .zip(contact.par_iter())
+                    .for_each(|(a, c)| {
+                        a.total += c;
+                        a.contact += c;
+                    });
+                self.penalty_acc = contact;
+            }
+            _ => {}
         }
         self.acc = out;
     }
@@ -628,7 +641,7 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
     /// A time-step estimate without particle motion: cfl h_min / c_max, s.
     pub fn nominal_dt(&self) -> Real {
         let c_max = self.sound_speed.iter().cloned().fold(0.0, Real::max);
-        self.clock.dt(c_max, 0.0, 0.0).min(self.penalty_dt())
+        self.clock.dt(c_max, 0.0, 0.0).min(self.contact_dt)
     }
 }
 

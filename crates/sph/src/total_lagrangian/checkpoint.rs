@@ -178,6 +178,10 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         self.time = ck.time;
         self.step = ck.step;
         self.rebuilds = ck.rebuilds;
+        // Derived from the restored positions and F, for the hourglass energy before the next step.
+        let mut moments = std::mem::take(&mut self.hourglass_moments);
+        self.evaluate_hourglass_moments(&mut moments);
+        self.hourglass_moments = moments;
         Ok(())
     }
 }

@@ -60,6 +60,8 @@ pub struct HourglassMoments<const D: usize> {
     pub corrected: Vec<Matrix<D>>,
     /// `2 h_i - G_i s_i`, N (N/m in 2D).
     pub own: Vec<Vector<D>>,
+    /// `1/2 sum_j c_ij |gamma_ij|^2`, particle i's share of `U_hg`, J (J/m in 2D).
+    pub energy: Vec<Real>,
 }
 
 impl<const D: usize> HourglassMoments<D> {
@@ -74,6 +76,15 @@ impl<const D: usize> HourglassMoments<D> {
     #[inline]
     pub fn own_force(&self, m: usize) -> Vector<D> {
         -self.own[m]
+    }
+
+    /// `U_hg` of each of `bodies` bodies, J (J/m in 2D), summed in particle order.
+    pub fn energy_per_body(&self, body: &[u16], bodies: usize) -> Vec<Real> {
+        let mut e = vec![0.0; bodies];
+        for (u, b) in self.energy.iter().zip(body) {
+            e[*b as usize] += u;
+        }
+        e
     }
 }
 
@@ -115,22 +126,28 @@ impl<'a, const D: usize> HourglassInputs<'a, D> {
         let n = pairs.len();
         out.corrected.resize(n, Matrix::<D>::zeros());
         out.own.resize(n, Vector::<D>::zeros());
+        out.energy.resize(n, 0.0);
         out.corrected
             .par_iter_mut()
             .zip(out.own.par_iter_mut())
+            .zip(out.energy.par_iter_mut())
             .enumerate()
-            .for_each(|(i, (corrected, own))| {
+            .for_each(|(i, ((corrected, own), energy))| {
                 let mut g = Matrix::<D>::zeros();
                 let mut h = Vector::<D>::zeros();
+                let mut u = 0.0;
                 for p in pairs.of(i) {
                     let j = p.j as usize;
                     let x_ji = self.reference[j] - self.reference[i];
-                    let cg = self.deviation(i, j, &x_ji) * self.coefficient(i, p);
+                    let gamma = self.deviation(i, j, &x_ji);
+                    let cg = gamma * self.coefficient(i, p);
                     g += cg * x_ji.transpose();
                     h += cg;
+                    u += 0.5 * cg.dot(&gamma);
                 }
                 *corrected = g * self.correction[i].transpose();
                 *own = h * 2.0 - g * self.gradient_sum[i];
+                *energy = u;
             });
     }
 
@@ -145,24 +162,6 @@ impl<'a, const D: usize> HourglassInputs<'a, D> {
         pairs.of(m).iter().fold(moments.own_force(m), |f, p| {
             f + moments.pair_force(p.j as usize, &p.grad_w, self.volume0[m])
         })
-    }
-
-    /// `U_hg` of each body, J (J/m in 2D).
-    pub fn energy(&self, pairs: &ReferencePairs<D>, bodies: usize) -> Vec<Real> {
-        let mut e = vec![0.0; bodies];
-        for i in 0..pairs.len() {
-            let u: Real = pairs
-                .of(i)
-                .iter()
-                .map(|p| {
-                    let j = p.j as usize;
-                    let x_ji = self.reference[j] - self.reference[i];
-                    0.5 * self.coefficient(i, p) * self.deviation(i, j, &x_ji).norm_squared()
-                })
-                .sum();
-            e[self.body[i] as usize] += u;
-        }
-        e
     }
 }
 
@@ -233,7 +232,7 @@ mod tests {
         let forces = (0..position.len())
             .map(|m| inp.force_on(m, &b.pairs, &moments))
             .collect();
-        (inp.energy(&b.pairs, 1)[0], forces)
+        (moments.energy_per_body(&b.body, 1)[0], forces)
     }
 
     fn wobbly(b: &Block, amplitude: Real) -> Vec<Vector<2>> {

@@ -81,7 +81,8 @@ pub struct TotalLagrangianSolver<K: Kernel, const D: usize> {
     radii: KernelRadii,
     bodies: Vec<BodyInfo>,
     sound_speed: Vec<Real>,
-    youngs_modulus: Vec<Real>,
+    /// `alpha E` of each body, Pa: the stiffness of the hourglass control.
+    hourglass_stiffness: Vec<Real>,
     particles: Particles<D>,
     reference: Vec<Vector<D>>,
     volume0: Vec<Real>,
@@ -144,14 +145,17 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         } else {
             Real::INFINITY
         };
-        let youngs_modulus = bodies.iter().map(|b| b.material.youngs_modulus).collect();
+        let hourglass_stiffness = bodies
+            .iter()
+            .map(|b| tl.hourglass * b.material.youngs_modulus)
+            .collect();
         let mut solver = TotalLagrangianSolver {
             settings,
             tl,
             radii,
             bodies,
             sound_speed,
-            youngs_modulus,
+            hourglass_stiffness,
             particles,
             reference,
             volume0,
@@ -330,11 +334,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
 
     fn stage_accelerations(&mut self) {
         let mut moments = std::mem::take(&mut self.hourglass_moments);
-        if self.tl.hourglass > 0.0 {
-            let stiffness = self.hourglass_stiffness();
-            self.hourglass_inputs(&stiffness)
-                .moments(&self.pairs, &mut moments);
-        }
+        self.evaluate_hourglass_moments(&mut moments);
         let p = &self.particles;
         let inputs = TlForceInputs {
             position: &p.position,
@@ -427,15 +427,14 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         e
     }
 
-    /// `alpha E` of each body, Pa: the stiffness of the hourglass control.
-    fn hourglass_stiffness(&self) -> Vec<Real> {
-        self.youngs_modulus
-            .iter()
-            .map(|e| self.tl.hourglass * e)
-            .collect()
+    /// The hourglass moments of the current configuration (nothing with the control off).
+    fn evaluate_hourglass_moments(&self, moments: &mut HourglassMoments<D>) {
+        if self.tl.hourglass > 0.0 {
+            self.hourglass_inputs().moments(&self.pairs, moments);
+        }
     }
 
-    fn hourglass_inputs<'a>(&'a self, stiffness: &'a [Real]) -> HourglassInputs<'a, D> {
+    fn hourglass_inputs(&self) -> HourglassInputs<'_, D> {
         HourglassInputs {
             reference: &self.reference,
             position: &self.particles.position,
@@ -444,7 +443,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             correction: &self.correction,
             gradient_sum: &self.gradient_sum,
             body: &self.particles.body,
-            stiffness,
+            stiffness: &self.hourglass_stiffness,
         }
     }
 
@@ -455,9 +454,8 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         if self.tl.hourglass == 0.0 {
             return vec![0.0; self.bodies.len()];
         }
-        let stiffness = self.hourglass_stiffness();
-        self.hourglass_inputs(&stiffness)
-            .energy(&self.pairs, self.bodies.len())
+        self.hourglass_moments
+            .energy_per_body(&self.particles.body, self.bodies.len())
     }
 
     /// Potential energy of the penalty contact springs, J (J/m in 2D); see
