@@ -59,7 +59,12 @@ fn pinion_z21_matches_the_tabulated_values() {
         printed(6.2832e-3, 4),
     );
     assert_rel("z21 s_a", g.tip_thickness(), 2.803e-3, printed(2.803e-3, 3));
-    assert_rel("z21 d_Ff", 2.0 * g.form_radius(), 79.115e-3, 1e-4);
+    assert_rel(
+        "z21 d_Ff",
+        2.0 * g.form_radius(),
+        79.115e-3,
+        printed(79.115e-3, 3),
+    );
     assert!(!g.is_undercut());
 }
 
@@ -82,7 +87,12 @@ fn wheel_z42_matches_the_tabulated_values() {
         3.057e-3,
         2.0 * printed(3.057e-3, 3),
     );
-    assert_rel("z42 d_Ff", 2.0 * g.form_radius(), 161.503e-3, 1e-4);
+    assert_rel(
+        "z42 d_Ff",
+        2.0 * g.form_radius(),
+        161.503e-3,
+        printed(161.503e-3, 3),
+    );
 }
 
 #[test]
@@ -94,7 +104,8 @@ fn pair_21_42_has_the_tabulated_centre_distance_and_contact_ratio() {
     )
     .unwrap();
     assert_rel("a", p.centre_distance(), 126e-3, 1e-12);
-    assert_rel("eps_alpha", p.contact_ratio(), 1.6460, 1e-4);
+    // Printed to four decimals: half a unit of the last one.
+    assert_rel("eps_alpha", p.contact_ratio(), 1.6460, 0.5e-4 / 1.6460);
     assert!(p.backlash().abs() < 1e-15);
     assert!((p.working_pressure_angle() - 20f64.to_radians()).abs() < 1e-12);
 }

@@ -118,12 +118,24 @@ fn flanks_touch_anywhere_on_the_path_of_contact() {
         let ob = placed_outline(p.driven(), Teeth::Sector(3), &s, &pl.driven);
         let pen = penetration(&oa, &ob).max(penetration(&ob, &oa));
         assert!(pen <= 1e-9, "t = {t}: penetration {pen}");
+        // Inside the path (away from the tips) the exact flanks meet at the contact point.
+        if (0.1..0.9).contains(&t) {
+            let c = pl.contact_point;
+            let r1 = dist(c, pl.driver.centre);
+            let r2 = dist(c, pl.driven.centre);
+            let a = flank_samples(p.driver(), pl.driver_flank, 0, r1, 5e-5, 1001, &pl.driver);
+            let b = flank_samples(p.driven(), pl.driven_flank, 0, r2, 5e-5, 1001, &pl.driven);
+            let d = polygon::polyline_distance(&a, &b);
+            assert!(d < 1e-9, "t = {t}: flank distance {d}");
+        }
     }
     assert!(p.place(ContactPoint::RollAngle(hi + 1e-3), 0.0).is_err());
     assert!(p.place(ContactPoint::RollAngle(lo - 1e-3), 0.0).is_err());
+    // The path of contact runs from the driven's tip circle to the driver's.
     let loa = p.line_of_action();
-    let len = dist(loa.start, loa.end);
-    assert!((len / p.driver().base_pitch() - p.contact_ratio()).abs() < 1e-12);
+    let o2 = [p.centre_distance(), 0.0];
+    assert!((dist(loa.start, o2) - p.driven().tip_radius()).abs() < 1e-12);
+    assert!((dist(loa.end, [0.0, 0.0]) - p.driver().tip_radius()).abs() < 1e-12);
 }
 
 /// Where the line through `c` along `dir` crosses the exact flank (bisection on the radius).

@@ -66,19 +66,14 @@ fn lattice_has_a_node_at_the_centre_and_surface_flags_mark_missing_neighbours() 
         )
     };
     let set: std::collections::HashSet<(i64, i64)> = p.positions.iter().map(key).collect();
-    for q in &p.positions {
+    for (k, q) in p.positions.iter().enumerate() {
         let (i, j) = key(q);
         assert!(((q[0] - pose.centre[0]) / dx - i as f64).abs() < 1e-9);
+        assert!(((q[1] - pose.centre[1]) / dx - j as f64).abs() < 1e-9);
         let missing = [(i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1)]
             .iter()
             .any(|k| !set.contains(k));
-        assert_eq!(
-            p.on_surface[p.positions.iter().position(|r| r == q).unwrap()],
-            missing
-        );
-        if p.positions.len() > 2000 {
-            break;
-        }
+        assert_eq!(p.on_surface[k], missing, "particle {k}");
     }
     assert!(!p.region.contains(&Region::RimCut));
     // The bore is empty: no particle inside r_i.

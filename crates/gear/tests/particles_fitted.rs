@@ -227,7 +227,8 @@ fn no_two_particles_are_closer_than_0_6_dx() {
             hi / dx,
             below * 100.0
         );
-        assert!(lo >= 0.6 * dx, "{}", lo / dx);
+        // 0.6 dx is guaranteed by the safeguard (FITTED_MIN_DISTANCE); the layout itself keeps 0.70 dx.
+        assert!(lo >= 0.69 * dx, "{}", lo / dx);
         assert!(hi < 1.1 * dx, "{}", hi / dx);
         assert!((mean / dx - 1.0).abs() < 0.05, "{}", mean / dx);
         assert!(below < 0.05, "{below}");

@@ -137,10 +137,10 @@ fn contact_starts_when_the_gap_closes() {
         (onset - t_close) / dt,
         dt
     );
-    assert!(onset > 0.5 * t_close, "contact before the gap closed");
+    // Within two time steps of the gap closing (docs/validation.md), and so not before.
     assert!(
-        (onset - t_close).abs() < 0.1 * t_close,
-        "{onset} vs {t_close}"
+        (onset - t_close).abs() < 2.0 * dt,
+        "{onset} vs {t_close}, dt {dt}"
     );
 }
 
@@ -161,9 +161,7 @@ fn gears_never_interpenetrate() {
         Solver::<CubicSpline, 2>::new(model.settings.clone(), model.bodies.clone()).unwrap();
     let mut closest = f64::INFINITY;
     while s.time() < case.solver.end_time {
-        for _ in 0..20 {
-            Simulation::step(&mut s).unwrap();
-        }
+        Simulation::step(&mut s).unwrap();
         closest = closest.min(min_interbody_distance(&s, 2.0 * dx));
     }
     println!(
@@ -171,6 +169,8 @@ fn gears_never_interpenetrate() {
         closest / dx
     );
     assert!(closest > 0.5 * dx);
+    // They did meet: the search radius (2 dx) is what comes back when no pair is that close.
+    assert!(closest < 1.5 * dx, "the gears never came into contact");
 }
 
 /// One tooth pair in 3D (face width 10 mm) against plane strain, total-Lagrangian with penalty contact, 240 rpm,

@@ -496,6 +496,10 @@ fn a_killed_run_leaves_complete_files_and_resumes_to_the_same_results() {
     // What a killed run leaves: case.toml, history.csv and probes.csv as of the last snapshot or checkpoint,
     // snapshots.pvd listing only complete snapshots, complete snapshots, the last checkpoint; no summary.json
     // (written at the end); at most a `*.tmp` of a write in progress, which no reader opens.
+    assert!(
+        !dir.join("summary.json").exists(),
+        "a killed run wrote summary.json"
+    );
     Case::from_toml(
         &std::fs::read_to_string(dir.join("case.toml")).unwrap(),
         "case.toml",

@@ -426,6 +426,11 @@ fn check_vtk_script() -> PathBuf {
 #[test]
 fn vtk_reader_accepts_vtu_and_pvd() {
     if !python_vtk_available() {
+        // CI installs the reader (.ci/run) and sets GEARSPH_REQUIRE_VTK, so there a missing reader fails.
+        assert!(
+            std::env::var_os("GEARSPH_REQUIRE_VTK").is_none(),
+            "GEARSPH_REQUIRE_VTK is set but `python3 -c \"import vtk\"` fails"
+        );
         eprintln!("NOTE: skipped the VTK-reader check: `python3 -c \"import vtk\"` fails (pip install vtk)");
         return;
     }

@@ -214,6 +214,12 @@ fn oscillating_plate_fine() {
     let finest = tl_plate(16, 1.1, DEFAULT_HOURGLASS);
     report_plate("TL oscillating plate", 16, &finest);
     assert!((finest.period / t - 1.0).abs() < 0.05);
+    // Converging: closer to the theory than the 12-layer run of the CI test (+3.97%).
+    assert!(
+        (finest.period / t - 1.0).abs() < 0.0397,
+        "{}",
+        finest.period
+    );
     let long = tl_plate(8, 5.0, 0.0);
     report_plate(
         "TL oscillating plate, five periods, hourglass off",
@@ -443,8 +449,10 @@ fn colliding_rubber_rings_rebound_without_fracture_or_zig_zag() {
     report_rings("TL rubber rings", &run);
     assert!(run.failure.is_none());
     assert_eq!(run.fractured, 0);
-    // Rebound: each ring's centre-of-mass velocity has reversed.
-    assert!(run.final_velocity[0] < 0.0 && run.final_velocity[1] > 0.0);
+    // Rebound: each ring's centre-of-mass velocity has reversed, keeping at least 0.7 of the approach speed
+    // (measured 0.79; the updated-Lagrangian scheme, which fractures, keeps 0.56).
+    let approach = RING_MACH * bulk_sound_speed(&RUBBER);
+    assert!(run.final_velocity[0] < -0.7 * approach && run.final_velocity[1] > 0.7 * approach);
     println!(
         "stress roughness {:.3}: target {SMOOTH_TARGET}, asserted {SMOOTH_ASSERTED}",
         run.roughness

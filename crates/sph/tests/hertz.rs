@@ -111,11 +111,20 @@ fn peak_contact_pressure_matches_hertz_coarse() {
 #[test]
 #[ignore]
 fn peak_contact_pressure_matches_hertz() {
-    let mut finest = f64::NAN;
+    let mut ratios = Vec::new();
     for dx in [14e-6, 10e-6, 7e-6] {
         let (ratio, samples, b_dx) = study(dx);
         println!("dx = {:.0} um: widest b = {b_dx:.2} dx; p_max / p0 = {ratio:.4} over {samples} steps with b >= 4 dx", dx * 1e6);
-        finest = ratio;
+        // Every resolution within 15%, each over steps that resolve the contact.
+        assert!(
+            samples > 0 && (ratio - 1.0).abs() < 0.15,
+            "dx = {dx}: {ratio}"
+        );
+        ratios.push(ratio);
     }
-    assert!((finest - 1.0).abs() < 0.15, "{finest}");
+    // Converging: the finest is closer to Hertz than the coarsest.
+    assert!(
+        (ratios[2] - 1.0).abs() < (ratios[0] - 1.0).abs(),
+        "{ratios:?}"
+    );
 }

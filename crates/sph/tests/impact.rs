@@ -159,7 +159,8 @@ fn energy_is_conserved_without_artificial_viscosity() {
         "with artificial viscosity (1, 1, 0.01) the impact dissipates {:.1}% of the energy",
         100.0 * loss
     );
-    assert!(loss > 0.0);
+    // Dissipation of the order the viscosity gives (measured 17.1%), not round-off.
+    assert!(loss > 0.05, "{loss}");
 }
 
 #[test]

@@ -49,6 +49,59 @@ fn deformation_gradient_of_affine_motion_is_exact_everywhere() {
     assert!(worst < 1e-10, "{worst}");
 }
 
+/// The stress force is the exact negative gradient of the discrete strain energy `U = sum_k V0_k w(F_k)`
+/// (docs/total-lagrangian.md, "Momentum"), surfaces and corners included: central differences of U against
+/// `m a` on a 5 x 4 block with a wobbly displacement (strain about 1e-3), viscosity and hourglass control off.
+#[test]
+fn stress_force_is_the_negative_gradient_of_the_strain_energy() {
+    let body = block("b", [0.0, 0.0], 5, 4, DX, [0.0; 2]);
+    let mut settings = SolverSettings::paper(DX);
+    settings.viscosity = None;
+    let tl = TlSettings {
+        hourglass: 0.0,
+        ..TlSettings::default()
+    };
+    let mut solver = Tl::new(settings, vec![body], tl).unwrap();
+    let wobble = |x: &Vector<2>| {
+        let k = (x[0] / DX * 7.0 + x[1] / DX * 3.0).sin();
+        x + Vector::<2>::new(k, (x[0] / DX * 2.0 - x[1] / DX).cos()) * 1e-6
+    };
+    solver.prescribe_positions(wobble);
+    let forces: Vec<Vector<2>> = solver
+        .accelerations()
+        .iter()
+        .zip(&solver.particles().mass)
+        .map(|(a, m)| a.total * *m)
+        .collect();
+    let scale = forces.iter().map(|f| f.norm()).fold(0.0, f64::max);
+    assert!(scale > 0.0);
+    let total: Vector<2> = forces.iter().sum();
+    assert!(total.norm() < 1e-10 * scale, "net force {total}");
+    let reference = solver.reference_positions().to_vec();
+    let eps = 1e-10;
+    for m in [0, 3, 9, 14, 19] {
+        for axis in 0..2 {
+            let mut energy = |sign: f64| {
+                let x_m = reference[m];
+                solver.prescribe_positions(|x| {
+                    let mut y = wobble(x);
+                    if *x == x_m {
+                        y[axis] += sign * eps;
+                    }
+                    y
+                });
+                solver.strain_energy()[0]
+            };
+            let fd = -(energy(1.0) - energy(-1.0)) / (2.0 * eps);
+            assert!(
+                (fd - forces[m][axis]).abs() < 1e-6 * scale,
+                "particle {m}, axis {axis}: {fd} vs {}",
+                forces[m][axis]
+            );
+        }
+    }
+}
+
 #[test]
 fn uniaxial_stretch_gives_the_st_venant_kirchhoff_stress_and_pulls_the_ends_in() {
     let mut solver = single_block(20, 10);
@@ -69,7 +122,7 @@ fn uniaxial_stretch_gives_the_st_venant_kirchhoff_stress_and_pulls_the_ends_in()
             .max((p.stress_zz[i] - syy).abs())
             / sxx;
         worst = worst.max(err);
-        assert!((p.density[i] - m.density / stretch).abs() < 1e-9 * m.density);
+        assert!((p.density[i] - m.density / stretch).abs() < 1e-10 * m.density);
     }
     println!(
         "uniaxial stretch 1%: sigma_xx = {sxx:.5e} Pa, sigma_yy = sigma_zz = {syy:.5e} Pa; largest relative error {worst:.2e}"
