@@ -381,13 +381,7 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
     /// count, bodies, fixed flags, masses and particle order must agree, or nothing is changed.
     pub fn restore(&mut self, ck: SolverCheckpoint<D>) -> Result<(), CheckpointError> {
         let mismatch = |what: String| Err(CheckpointError::Mismatch(what));
-        if ck.kernel != K::NAME {
-            return mismatch(format!(
-                "kernel `{}`, the solver's is `{}`",
-                ck.kernel,
-                K::NAME
-            ));
-        }
+        check_kernel(&ck.kernel, K::NAME)?;
         if ck.settings != self.settings {
             return mismatch(format!(
                 "settings {:?}, the solver's are {:?}",
@@ -626,15 +620,10 @@ pub(crate) fn check_particles<const D: usize>(
             )));
         }
     }
-    let same_mass = p
-        .mass
-        .iter()
-        .zip(&own.mass)
-        .all(|(a, b)| a.to_bits() == b.to_bits());
     if p.body != own.body
         || p.fixed != own.fixed
         || p.original_index != own.original_index
-        || !same_mass
+        || !same_bits(&p.mass, &own.mass)
     {
         return Err(CheckpointError::Mismatch(
             "the bodies, held particles, masses or particle order differ from the model's".into(),
@@ -643,14 +632,85 @@ pub(crate) fn check_particles<const D: usize>(
     Ok(())
 }
 
+/// Writes the head every solver checkpoint starts with: `magic`, the format `version`, the dimension `dim` and
+/// the kernel name.
+pub(crate) fn write_head(
+    w: &mut ByteWriter,
+    magic: &[u8; 8],
+    version: u32,
+    dim: usize,
+    kernel: &str,
+) {
+    w.raw(magic);
+    w.u32(version);
+    w.u32(dim as u32);
+    w.str(kernel);
+}
+
+/// Reads the head written by [`write_head`] for a `dim`-dimensional solver of format `version`; returns the
+/// kernel name. `what` names the kind of checkpoint in the error of a wrong magic.
+pub(crate) fn read_head(
+    r: &mut ByteReader<'_>,
+    magic: &[u8; 8],
+    version: u32,
+    dim: usize,
+    what: &str,
+) -> Result<String, CheckpointError> {
+    if r.raw(magic.len())? != magic {
+        return Err(CheckpointError::Corrupt(format!(
+            "it does not start with {} (not {what})",
+            String::from_utf8_lossy(magic)
+        )));
+    }
+    let found = r.u32()?;
+    if found != version {
+        return Err(CheckpointError::Corrupt(format!(
+            "format version {found}; this solver reads version {version}"
+        )));
+    }
+    let found = r.u32()?;
+    if found as usize != dim {
+        return Err(CheckpointError::Mismatch(format!(
+            "a {found}D checkpoint for a {dim}D solver"
+        )));
+    }
+    r.str()
+}
+
+/// The saved kernel name against the solver's.
+pub(crate) fn check_kernel(saved: &str, own: &str) -> Result<(), CheckpointError> {
+    if saved == own {
+        Ok(())
+    } else {
+        Err(CheckpointError::Mismatch(format!(
+            "kernel `{saved}`, the solver's is `{own}`"
+        )))
+    }
+}
+
+/// The bits of the particles' positions, velocities, stresses and densities: what two runs that should agree
+/// bit for bit are compared on in the tests.
+#[cfg(test)]
+pub(crate) fn particle_bits<const D: usize>(p: &Particles<D>) -> Vec<u64> {
+    p.position
+        .iter()
+        .chain(&p.velocity)
+        .flat_map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
+        .chain(p.stress.iter().flat_map(|m| m.iter().map(|x| x.to_bits())))
+        .chain(p.density.iter().map(|x| x.to_bits()))
+        .collect()
+}
+
+/// Whether two runs of numbers are equal bit for bit.
+pub(crate) fn same_bits(a: &[Real], b: &[Real]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
 impl<const D: usize> SolverCheckpoint<D> {
     /// The checkpoint in the byte format of the module documentation.
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut w = ByteWriter::new();
-        w.raw(MAGIC);
-        w.u32(FORMAT_VERSION);
-        w.u32(D as u32);
-        w.str(&self.kernel);
+        write_head(&mut w, MAGIC, FORMAT_VERSION, D, &self.kernel);
         write_settings(&mut w, &self.settings);
         write_particles(&mut w, &self.particles);
         w.vectors(&self.list_positions);
@@ -678,22 +738,13 @@ impl<const D: usize> SolverCheckpoint<D> {
     pub fn from_bytes(bytes: &[u8]) -> Result<Self, CheckpointError> {
         let corrupt = |m: String| CheckpointError::Corrupt(m);
         let mut r = ByteReader::with_checksum(bytes)?;
-        if r.raw(MAGIC.len())? != MAGIC {
-            return Err(corrupt("it does not start with SPHSTATE".into()));
-        }
-        let version = r.u32()?;
-        if version != FORMAT_VERSION {
-            return Err(corrupt(format!(
-                "format version {version}; this solver reads version {FORMAT_VERSION}"
-            )));
-        }
-        let dim = r.u32()?;
-        if dim as usize != D {
-            return Err(CheckpointError::Mismatch(format!(
-                "a {dim}D checkpoint for a {D}D solver"
-            )));
-        }
-        let kernel = r.str()?;
+        let kernel = read_head(
+            &mut r,
+            MAGIC,
+            FORMAT_VERSION,
+            D,
+            "an updated-Lagrangian checkpoint",
+        )?;
         let settings = read_settings(&mut r)?;
         let particles = read_particles(&mut r)?;
         let list_positions = r.vectors()?;
@@ -783,16 +834,7 @@ mod tests {
     }
 
     fn same_state(a: &Solver<CubicSpline, 2>, b: &Solver<CubicSpline, 2>) -> bool {
-        let bits = |p: &Particles<2>| -> Vec<u64> {
-            p.position
-                .iter()
-                .chain(&p.velocity)
-                .flat_map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
-                .chain(p.stress.iter().flat_map(|m| m.iter().map(|x| x.to_bits())))
-                .chain(p.density.iter().map(|x| x.to_bits()))
-                .collect()
-        };
-        bits(&a.particles) == bits(&b.particles)
+        particle_bits(&a.particles) == particle_bits(&b.particles)
             && a.time.to_bits() == b.time.to_bits()
             && a.step == b.step
             && a.rebuilds == b.rebuilds

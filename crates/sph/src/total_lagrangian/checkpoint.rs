@@ -21,8 +21,8 @@
 
 use super::{TlSettings, TotalLagrangianSolver};
 use crate::checkpoint::{
-    check_particles, read_particles, read_settings, write_particles, write_settings, ByteReader,
-    ByteWriter, CheckpointError,
+    check_kernel, check_particles, read_head, read_particles, read_settings, same_bits, write_head,
+    write_particles, write_settings, ByteReader, ByteWriter, CheckpointError,
 };
 use crate::equations::penalty::PenaltySettings;
 use crate::kernel::Kernel;
@@ -74,17 +74,11 @@ pub struct TlCheckpoint<const D: usize> {
     pub dt_floor: Real,
 }
 
-fn same_bits(a: &[Real], b: &[Real]) -> bool {
-    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
-}
-
 fn same_vector_bits<const D: usize>(a: &[Vector<D>], b: &[Vector<D>]) -> bool {
     a.len() == b.len()
-        && a.iter().zip(b).all(|(x, y)| {
-            x.iter()
-                .zip(y.iter())
-                .all(|(p, q)| p.to_bits() == q.to_bits())
-        })
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| same_bits(x.as_slice(), y.as_slice()))
 }
 
 impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
@@ -116,13 +110,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
     /// particle order and reference configuration must agree, or nothing is changed.
     pub fn restore(&mut self, ck: TlCheckpoint<D>) -> Result<(), CheckpointError> {
         let mismatch = |what: String| Err(CheckpointError::Mismatch(what));
-        if ck.kernel != K::NAME {
-            return mismatch(format!(
-                "kernel `{}`, the solver's is `{}`",
-                ck.kernel,
-                K::NAME
-            ));
-        }
+        check_kernel(&ck.kernel, K::NAME)?;
         if ck.settings != self.settings || ck.tl != self.tl {
             return mismatch(format!(
                 "settings {:?} and {:?}, the solver's are {:?} and {:?}",
@@ -190,10 +178,7 @@ impl<const D: usize> TlCheckpoint<D> {
     /// The checkpoint in the byte format of the module documentation.
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut w = ByteWriter::new();
-        w.raw(TL_MAGIC);
-        w.u32(TL_FORMAT_VERSION);
-        w.u32(D as u32);
-        w.str(&self.kernel);
+        write_head(&mut w, TL_MAGIC, TL_FORMAT_VERSION, D, &self.kernel);
         write_settings(&mut w, &self.settings);
         w.f64(self.tl.hourglass);
         let c = &self.tl.contact;
@@ -220,24 +205,13 @@ impl<const D: usize> TlCheckpoint<D> {
     pub fn from_bytes(bytes: &[u8]) -> Result<Self, CheckpointError> {
         let corrupt = |m: String| CheckpointError::Corrupt(m);
         let mut r = ByteReader::with_checksum(bytes)?;
-        if r.raw(TL_MAGIC.len())? != TL_MAGIC {
-            return Err(corrupt(
-                "it does not start with SPHTLSTA (not a total-Lagrangian checkpoint)".into(),
-            ));
-        }
-        let version = r.u32()?;
-        if version != TL_FORMAT_VERSION {
-            return Err(corrupt(format!(
-                "format version {version}; this solver reads version {TL_FORMAT_VERSION}"
-            )));
-        }
-        let dim = r.u32()?;
-        if dim as usize != D {
-            return Err(CheckpointError::Mismatch(format!(
-                "a {dim}D checkpoint for a {D}D solver"
-            )));
-        }
-        let kernel = r.str()?;
+        let kernel = read_head(
+            &mut r,
+            TL_MAGIC,
+            TL_FORMAT_VERSION,
+            D,
+            "a total-Lagrangian checkpoint",
+        )?;
         let settings = read_settings(&mut r)?;
         let hourglass = r.f64()?;
         let contact = PenaltySettings {
@@ -310,19 +284,13 @@ mod tests {
     }
 
     fn bits(s: &TotalLagrangianSolver<CubicSpline, 2>) -> Vec<u64> {
-        let p = s.particles();
-        p.position
-            .iter()
-            .chain(&p.velocity)
-            .flat_map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
-            .chain(p.stress.iter().flat_map(|m| m.iter().map(|x| x.to_bits())))
-            .chain(p.density.iter().map(|x| x.to_bits()))
-            .chain([
-                s.time().to_bits(),
-                s.step_count(),
-                s.contact_list_rebuilds(),
-            ])
-            .collect()
+        let mut bits = crate::checkpoint::particle_bits(s.particles());
+        bits.extend([
+            s.time().to_bits(),
+            s.step_count(),
+            s.contact_list_rebuilds(),
+        ]);
+        bits
     }
 
     #[test]
