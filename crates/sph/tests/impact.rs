@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::block;
+use common::{block, with_threads};
 use sph::diagnostics::body_stats;
 use sph::interpolate::interpolate;
 use sph::{CubicSpline, ElasticMaterial, Solver, SolverSettings, StressState, Vector};
@@ -166,11 +166,7 @@ fn energy_is_conserved_without_artificial_viscosity() {
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
+        with_threads(threads, || {
             let mut solver = equal_blocks(SolverSettings::paper(DX), 12, 10, V_REL);
             for _ in 0..50 {
                 solver.step().unwrap();

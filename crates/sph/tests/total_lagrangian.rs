@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::block;
+use common::{block, with_threads};
 use sph::diagnostics::body_stats;
 use sph::interpolate::interpolate;
 use sph::total_lagrangian::deformation::st_venant_kirchhoff;
@@ -379,11 +379,7 @@ fn equal_block_impact_through_penalty_contact() {
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
+        with_threads(threads, || {
             let mut solver = equal_blocks(
                 SolverSettings::paper(BLOCK_DX),
                 TlSettings::default(),

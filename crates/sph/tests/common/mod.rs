@@ -64,3 +64,12 @@ pub fn block3(
         surface: Vec::new(),
     }
 }
+
+/// Runs `f` on a pool of exactly `threads` worker threads.
+pub fn with_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
