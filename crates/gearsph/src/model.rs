@@ -250,47 +250,75 @@ fn gear_bodies<const D: usize>(
             .collect()
     };
     let held_count = held(&p2).iter().filter(|&&h| h).count();
-    let (driver, driven) = if D == 2 {
-        let mk = |name: &str, p: &gear::GearParticles, vel: Vec<Vector<D>>, fixed: Vec<bool>| {
-            BodySetup {
-                name: name.to_string(),
-                material: mat,
-                positions: p.positions.iter().map(|x| vector::<D>(x)).collect(),
-                particle_volume: p.volume_per_particle,
-                velocities: vel,
-                fixed,
-                surface: p.on_surface.clone(),
-            }
+    // A gear body from its particle positions; the driver turns at omega about its centre (eq. 11).
+    let body = |name: &str,
+                positions: Vec<Vector<D>>,
+                volume: f64,
+                surface: &[bool],
+                turning: bool,
+                fixed: Vec<bool>| {
+        let velocities = if turning {
+            positions
+                .iter()
+                .map(|x| vector::<D>(&spin(&[x[0], x[1]])))
+                .collect()
+        } else {
+            Vec::new()
         };
-        let v1 = p1.positions.iter().map(|x| vector::<D>(&spin(x))).collect();
+        BodySetup {
+            name: name.to_string(),
+            material: mat,
+            positions,
+            particle_volume: volume,
+            velocities,
+            fixed,
+            surface: surface.to_vec(),
+        }
+    };
+    let (driver, driven) = if D == 2 {
+        let points = |p: &gear::GearParticles| p.positions.iter().map(|x| vector::<D>(x)).collect();
         (
-            mk("driver", &p1, v1, Vec::new()),
-            mk("driven", &p2, Vec::new(), held(&p2)),
+            body(
+                "driver",
+                points(&p1),
+                p1.volume_per_particle,
+                &p1.on_surface,
+                true,
+                Vec::new(),
+            ),
+            body(
+                "driven",
+                points(&p2),
+                p2.volume_per_particle,
+                &p2.on_surface,
+                false,
+                held(&p2),
+            ),
         )
     } else {
         let e1 = gear::extrude(&p1, gp.face_width, dx).map_err(with_key("gear_pair.face_width"))?;
         let e2 = gear::extrude(&p2, gp.face_width, dx).map_err(with_key("gear_pair.face_width"))?;
         let layers = e2.positions.len() / p2.positions.len().max(1);
         let held2: Vec<bool> = (0..layers).flat_map(|_| held(&p2)).collect();
-        let mk = |name: &str, p: &gear::GearParticles3, vel: Vec<Vector<D>>, fixed: Vec<bool>| {
-            BodySetup {
-                name: name.to_string(),
-                material: mat,
-                positions: p.positions.iter().map(|x| vector::<D>(x)).collect(),
-                particle_volume: p.volume_per_particle,
-                velocities: vel,
-                fixed,
-                surface: p.on_surface.clone(),
-            }
-        };
-        let v1 = e1
-            .positions
-            .iter()
-            .map(|x| vector::<D>(&spin(&[x[0], x[1]])))
-            .collect();
+        let points =
+            |p: &gear::GearParticles3| p.positions.iter().map(|x| vector::<D>(x)).collect();
         (
-            mk("driver", &e1, v1, Vec::new()),
-            mk("driven", &e2, Vec::new(), held2),
+            body(
+                "driver",
+                points(&e1),
+                e1.volume_per_particle,
+                &e1.on_surface,
+                true,
+                Vec::new(),
+            ),
+            body(
+                "driven",
+                points(&e2),
+                e2.volume_per_particle,
+                &e2.on_surface,
+                false,
+                held2,
+            ),
         )
     };
     let flank = pair
