@@ -14,7 +14,7 @@ use crate::error::{mm, GearError};
 use crate::gear::{rotate, Gear};
 use crate::outline::Teeth;
 use crate::pair::Pose;
-use crate::particles::{GearParticles, Region};
+use crate::particles::{GearParticles, Region, SurfaceLine};
 use std::collections::HashMap;
 use std::f64::consts::PI;
 
@@ -336,6 +336,27 @@ impl Gear {
         pose: &Pose,
         layers: usize,
     ) -> Result<GearParticles, GearError> {
+        self.particles_fitted_pinned(teeth, rim_depth, hold_depth, dx, pose, layers, &[])
+    }
+
+    /// [`Gear::particles_fitted`] with a particle of the outermost layer beside each of `pins` (points of the
+    /// outline, placed frame): the offset of the pin is made a corner of layer 0, so that a particle lies on it
+    /// and its surface vertex ([`GearParticles::surface_lines`]) is the pin itself. A contact point pinned on
+    /// both gears of a pair makes their surfaces touch vertex to vertex exactly there.
+    ///
+    /// `surface_lines`: one polyline per piece of layer 0, through the feet of its particles on the exact
+    /// outline (the nearest outline sample, projected on its tangent), with the outline's outward normals.
+    #[allow(clippy::too_many_arguments)]
+    pub fn particles_fitted_pinned(
+        &self,
+        teeth: Teeth,
+        rim_depth: f64,
+        hold_depth: f64,
+        dx: f64,
+        pose: &Pose,
+        layers: usize,
+        pins: &[[f64; 2]],
+    ) -> Result<GearParticles, GearError> {
         if layers > MAX_FITTED_LAYERS {
             return Err(GearError::parameter(
                 "layers",
@@ -366,10 +387,27 @@ impl Gear {
         }
         let h = dx / SAMPLES_PER_SPACING;
         let outline = self.dense_outline(teeth, h);
-        let samples: Vec<[f64; 2]> = outline.pieces.iter().flatten().map(|c| c.p).collect();
+        let nodes: Vec<Node> = outline.pieces.iter().flatten().copied().collect();
+        let samples: Vec<[f64; 2]> = nodes.iter().map(|c| c.p).collect();
         let grid = Grid::new(&samples, dx);
+        let nearest = NearestNode::new(&nodes, dx);
+        let to_gear = |q: [f64; 2]| rotate(sub(q, pose.centre), -pose.rotation);
+        // Pins in the gear frame, with their offsets onto layer 0.
+        let pins: Vec<([f64; 2], Node)> = pins
+            .iter()
+            .map(|&p| {
+                let g = to_gear(p);
+                let n = nodes[nearest.index(g)].n;
+                (
+                    [g[0] - 0.5 * dx * n[0], g[1] - 0.5 * dx * n[1]],
+                    Node { p: g, n },
+                )
+            })
+            .collect();
 
-        let mut layer_points: Vec<(usize, [f64; 2])> = Vec::new();
+        // (layer, curve of the layer, point); curves numbered across layers.
+        let mut layer_points: Vec<(usize, usize, [f64; 2])> = Vec::new();
+        let mut curve_id = 0;
         for k in 0..layers {
             let d = (k as f64 + 0.5) * dx;
             let points = outline.offset(d, h);
@@ -377,10 +415,14 @@ impl Gear {
                 .iter()
                 .map(|&q| outline.in_wedge(q) && !grid.any_closer(q, d * (1.0 - 1e-9)))
                 .collect();
-            for curve in join_runs(&points, &keep, outline.closed, dx) {
-                for q in place(&curve, dx) {
-                    layer_points.push((k, q));
+            for mut curve in join_runs(&points, &keep, outline.closed, dx) {
+                if k == 0 {
+                    pin_corners(&mut curve, &pins, dx);
                 }
+                for q in place(&curve, dx) {
+                    layer_points.push((k, curve_id, q));
+                }
+                curve_id += 1;
             }
         }
 
@@ -388,7 +430,6 @@ impl Gear {
         let r_hold = r_f - rim_depth + hold_depth;
         let keep_from = (layers as f64 + FITTED_LATTICE_OFFSET) * dx;
         let band = r_f - (layers as f64 + 2.0) * dx;
-        let to_gear = |q: [f64; 2]| rotate(sub(q, pose.centre), -pose.rotation);
 
         let mut out = GearParticles {
             positions: Vec::with_capacity(lattice.positions.len() + layer_points.len()),
@@ -396,6 +437,7 @@ impl Gear {
             on_surface: Vec::new(),
             volume_per_particle: dx * dx,
             spacing: dx,
+            surface_lines: Vec::new(),
         };
         let cell = FITTED_MIN_DISTANCE * dx;
         let mut taken: HashMap<(i64, i64), Vec<[f64; 2]>> = HashMap::new();
@@ -422,9 +464,31 @@ impl Gear {
                 Region::Rim
             }
         };
-        for &(k, q) in &layer_points {
+        let mut lines: Vec<(usize, SurfaceLine)> = Vec::new();
+        for &(k, curve, q) in &layer_points {
             if !admit(q) {
                 continue;
+            }
+            if k == 0 {
+                let foot = match pins.iter().find(|(offset, _)| dist(*offset, q) < 1e-9 * dx) {
+                    Some((_, pin)) => *pin,
+                    None => nearest.foot(q),
+                };
+                if lines.last().map(|l| l.0) != Some(curve) {
+                    lines.push((
+                        curve,
+                        SurfaceLine {
+                            particles: Vec::new(),
+                            points: Vec::new(),
+                            normals: Vec::new(),
+                            closed: outline.closed,
+                        },
+                    ));
+                }
+                let line = &mut lines.last_mut().expect("a line").1;
+                line.particles.push(out.positions.len());
+                line.points.push(pose.apply(foot.p));
+                line.normals.push(pose.apply_vector(foot.n));
             }
             out.positions.push(pose.apply(q));
             out.region.push(region(q[0].hypot(q[1])));
@@ -444,7 +508,98 @@ impl Gear {
             out.region.push(lattice.region[idx]);
             out.on_surface.push(lattice.on_surface[idx]);
         }
+        out.surface_lines = lines.into_iter().map(|(_, l)| l).collect();
         Ok(out)
+    }
+}
+
+/// Makes the point of `curve` nearest to each pin's offset (within a spacing) that offset exactly, and a corner,
+/// so that [`place`] puts a particle on it.
+fn pin_corners(curve: &mut Curve, pins: &[([f64; 2], Node)], dx: f64) {
+    for (offset, _) in pins {
+        let best = curve
+            .pts
+            .iter()
+            .enumerate()
+            .map(|(i, &p)| (i, dist(p, *offset)))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((i, d)) = best {
+            if d < dx {
+                curve.pts[i] = *offset;
+                curve.corner[i] = true;
+            }
+        }
+    }
+}
+
+/// The dense outline samples bucketed by cell, for the sample nearest to a point.
+struct NearestNode<'a> {
+    nodes: &'a [Node],
+    cell: f64,
+    buckets: HashMap<(i64, i64), Vec<usize>>,
+}
+
+impl<'a> NearestNode<'a> {
+    fn new(nodes: &'a [Node], cell: f64) -> Self {
+        let mut buckets: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+        for (i, n) in nodes.iter().enumerate() {
+            buckets
+                .entry((
+                    (n.p[0] / cell).floor() as i64,
+                    (n.p[1] / cell).floor() as i64,
+                ))
+                .or_default()
+                .push(i);
+        }
+        NearestNode {
+            nodes,
+            cell,
+            buckets,
+        }
+    }
+
+    /// Index of the sample nearest to `q` (searching rings of cells outwards until one is found and the ring
+    /// beyond cannot hold a nearer one).
+    fn index(&self, q: [f64; 2]) -> usize {
+        let key = (
+            (q[0] / self.cell).floor() as i64,
+            (q[1] / self.cell).floor() as i64,
+        );
+        let mut best = (usize::MAX, f64::INFINITY);
+        for ring in 0i64..64 {
+            for ix in key.0 - ring..=key.0 + ring {
+                for iy in key.1 - ring..=key.1 + ring {
+                    if (ix - key.0).abs() != ring && (iy - key.1).abs() != ring {
+                        continue;
+                    }
+                    for &i in self
+                        .buckets
+                        .get(&(ix, iy))
+                        .map_or(&[][..], |v| v.as_slice())
+                    {
+                        let d = dist(self.nodes[i].p, q);
+                        if d < best.1 || (d == best.1 && i < best.0) {
+                            best = (i, d);
+                        }
+                    }
+                }
+            }
+            if best.0 != usize::MAX && best.1 <= ring as f64 * self.cell {
+                break;
+            }
+        }
+        best.0
+    }
+
+    /// The foot of `q` on the outline: the nearest sample, moved along its tangent to beside `q`, with its normal.
+    fn foot(&self, q: [f64; 2]) -> Node {
+        let s = self.nodes[self.index(q)];
+        let t = [-s.n[1], s.n[0]];
+        let along = dot(sub(q, s.p), t);
+        Node {
+            p: [s.p[0] + along * t[0], s.p[1] + along * t[1]],
+            n: s.n,
+        }
     }
 }
 

@@ -35,5 +35,6 @@ pub use involute::{inv, inv_inverse};
 pub use outline::{Outline, PointKind, Sampling, Teeth, ARC_CHORD_ERROR_MODULES};
 pub use pair::{ContactPoint, GearPair, LineOfAction, PairSpec, Placement, Pose};
 pub use particles::{
-    extrude, GearParticles, GearParticles3, Region, MAX_PARTICLES, MIN_PARTICLES_ACROSS_TIP,
+    extrude, GearParticles, GearParticles3, Region, SurfaceLine, MAX_PARTICLES,
+    MIN_PARTICLES_ACROSS_TIP,
 };

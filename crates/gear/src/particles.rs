@@ -47,6 +47,23 @@ pub struct GearParticles {
     pub volume_per_particle: f64,
     /// Lattice spacing dx, metres.
     pub spacing: f64,
+    /// The contact surface through the outermost particles of a surface-fitted model (empty for a lattice
+    /// model): polylines on the exact outline, counter-clockwise (the gear on their left).
+    pub surface_lines: Vec<SurfaceLine>,
+}
+
+/// A polyline on a gear's exact outline, one vertex per particle of the outermost fitted layer: the outline
+/// point beside the particle (the foot of its offset) and the outward normal there, placed frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurfaceLine {
+    /// Index of each vertex's particle in [`GearParticles::positions`].
+    pub particles: Vec<usize>,
+    /// The vertices: points of the exact outline, metres.
+    pub points: Vec<[f64; 2]>,
+    /// Outward unit normal of the outline at each vertex.
+    pub normals: Vec<[f64; 2]>,
+    /// The line closes on itself (a whole gear).
+    pub closed: bool,
 }
 
 /// A particle model extruded along z.
@@ -137,6 +154,7 @@ impl Gear {
             on_surface: Vec::new(),
             volume_per_particle: dx * dx,
             spacing: dx,
+            surface_lines: Vec::new(),
         };
         for row in &rows {
             for &(i0, i1) in &row.spans {

@@ -13,6 +13,7 @@ pub mod model;
 pub mod output;
 pub mod report;
 pub mod run;
+pub mod surfaces;
 pub mod vtk;
 
 pub use error::{AppError, AppResult};

@@ -8,6 +8,7 @@ use crate::case::{
 use crate::{AppError, AppResult};
 use sph::equations::artificial_stress::ArtificialStress;
 use sph::equations::penalty::PenaltySettings;
+use sph::equations::surface_contact::{SurfaceChain, SurfaceContactSettings};
 use sph::equations::viscosity::ArtificialViscosity;
 use sph::total_lagrangian::TlSettings;
 use sph::{BodySetup, ElasticMaterial, SolverSettings, Vector};
@@ -25,6 +26,45 @@ pub struct GearModel {
     pub driven_flank: Vec<gear::FlankPoint>,
     /// Particles held at the driven gear's rim cut.
     pub held_particles: usize,
+    /// The surface particles of each gear's root fillets (driver, driven), as indices into its body's positions:
+    /// the root stress is the largest maximum principal stress among them.
+    pub fillets: [Vec<usize>; 2],
+}
+
+/// The surface particles of a gear's root fillets: on the surface, between a spacing below the root circle (the
+/// root land's outer layer) and the form circle, and at least two spacings from a sector's radial cuts.
+fn fillet_particles(
+    g: &gear::Gear,
+    p: &gear::GearParticles,
+    pose: &gear::Pose,
+    teeth: gear::Teeth,
+) -> Vec<usize> {
+    let dx = p.spacing;
+    let (r_lo, r_hi) = (g.root_radius() - dx, g.form_radius());
+    let tau = std::f64::consts::TAU / g.teeth() as f64;
+    let cuts = match teeth {
+        gear::Teeth::All => None,
+        gear::Teeth::Sector(k) => {
+            let first = -(((k - 1) / 2) as f64);
+            Some(((first - 0.5) * tau, (first - 0.5 + k as f64) * tau))
+        }
+    };
+    (0..p.positions.len())
+        .filter(|&k| {
+            if !p.on_surface[k] {
+                return false;
+            }
+            let x = p.positions[k];
+            let (dx0, dy0) = (x[0] - pose.centre[0], x[1] - pose.centre[1]);
+            let (s, c) = (-pose.rotation).sin_cos();
+            let q = [c * dx0 - s * dy0, s * dx0 + c * dy0];
+            let r = q[0].hypot(q[1]);
+            // Counter-clockwise angle from tooth 0's axis (+y in the gear frame).
+            let theta = (-q[0]).atan2(q[1]);
+            let clear = cuts.is_none_or(|(a, b)| (theta - a).min(b - theta) * r >= 2.0 * dx);
+            (r_lo..=r_hi).contains(&r) && clear
+        })
+        .collect()
 }
 
 /// A model ready to be simulated in dimension `D`.
@@ -70,13 +110,28 @@ pub fn penalty_settings(case: &Case) -> PenaltySettings {
     }
 }
 
+/// The surface contact of a case (`solver.contact = "surface"`): stiffness scale and damping of
+/// `solver.penalty`, `solver.friction`; the modulus and density are filled in by the solver from the bodies.
+pub fn surface_contact_settings(case: &Case) -> SurfaceContactSettings {
+    let pc = &case.solver.penalty;
+    SurfaceContactSettings {
+        stiffness_scale: pc.stiffness_scale,
+        damping: pc.damping,
+        friction: case.solver.friction,
+        modulus: 0.0,
+        density: 0.0,
+    }
+}
+
 /// The total-Lagrangian settings of a case, `None` for the updated-Lagrangian formulation. The TL solver's
-/// contact is always the penalty contact (a validated case with `formulation = "total_lagrangian"` has
-/// `contact = "penalty"`).
+/// contact is the particle-pair penalty contact or the surface contact (a validated case with
+/// `formulation = "total_lagrangian"` has one of them).
 pub fn total_lagrangian_settings(case: &Case) -> Option<TlSettings> {
     (case.solver.formulation == Formulation::TotalLagrangian).then(|| TlSettings {
         hourglass: case.solver.hourglass,
         contact: penalty_settings(case),
+        surface: (case.solver.contact == ContactModel::Surface)
+            .then(|| surface_contact_settings(case)),
     })
 }
 
@@ -85,7 +140,7 @@ pub fn total_lagrangian_settings(case: &Case) -> Option<TlSettings> {
 /// [`total_lagrangian_settings`] and gets `penalty: None` here.
 pub fn solver_settings(case: &Case) -> AppResult<SolverSettings> {
     let s = &case.solver;
-    if s.formulation == Formulation::TotalLagrangian && s.contact != ContactModel::Penalty {
+    if s.formulation == Formulation::TotalLagrangian && s.contact == ContactModel::KernelRadius {
         return Err(AppError::bad_input(
             "solver.formulation = \"total_lagrangian\" with solver.contact = \"kernel_radius\": the \
              total-Lagrangian formulation's contact is \"penalty\"; set solver.contact = \"penalty\"",
@@ -131,26 +186,31 @@ pub fn build<const D: usize>(case: &Case) -> AppResult<Model<D>> {
         let (mut driver, driven, gm) = gear_bodies::<D>(case, gp)?;
         let rb1 = gm.pair.driver().base_radius();
         let touch_at = match case.solver.contact {
-            ContactModel::KernelRadius => Touch::KernelRadius,
-            ContactModel::Penalty => Touch::Distance(case.solver.penalty.distance * dx),
+            ContactModel::KernelRadius => Some(Touch::KernelRadius),
+            ContactModel::Penalty => Some(Touch::Distance(case.solver.penalty.distance * dx)),
+            // The surfaces lie on the exact outlines, which the placement puts in touch (or `initial_gap` apart)
+            // vertex to vertex at the contact point.
+            ContactModel::Surface => None,
         };
-        let touch = touching_rotation(
-            &driver,
-            &driven,
-            &settings,
-            touch_at,
-            gm.placement.driver.centre,
-            rb1,
-        )?;
-        // The placement's own gap is in the outline; at the particle level the flanks are put exactly in touch
-        // and then opened by the case's gap along the line of action.
-        let turn = touch - gm.placement.driver_spin * gp.initial_gap / rb1;
-        rotate_body(
-            &mut driver,
-            gm.placement.driver.centre,
-            turn,
-            gm.driver_omega,
-        );
+        if let Some(touch_at) = touch_at {
+            let touch = touching_rotation(
+                &driver,
+                &driven,
+                &settings,
+                touch_at,
+                gm.placement.driver.centre,
+                rb1,
+            )?;
+            // The placement's own gap is in the outline; at the particle level the flanks are put exactly in
+            // touch and then opened by the case's gap along the line of action.
+            let turn = touch - gm.placement.driver_spin * gp.initial_gap / rb1;
+            rotate_body(
+                &mut driver,
+                gm.placement.driver.centre,
+                turn,
+                gm.driver_omega,
+            );
+        }
         bodies.push(driver);
         bodies.push(driven);
         gear_model = Some(gm);
@@ -232,13 +292,30 @@ fn gear_bodies<const D: usize>(
     let with_key =
         |key: &'static str| move |e: gear::GearError| AppError::bad_input(format!("{key}: {e}"));
     let layers = gp.surface_layers as usize;
+    let (pin1, pin2) = contact_pins(&pair, &placement, gp.initial_gap);
     let p1 = pair
         .driver()
-        .particles_fitted(teeth, rim_depth, 0.0, dx, &placement.driver, layers)
+        .particles_fitted_pinned(
+            teeth,
+            rim_depth,
+            0.0,
+            dx,
+            &placement.driver,
+            layers,
+            &[pin1],
+        )
         .map_err(with_key("gear_pair.driver"))?;
     let p2 = pair
         .driven()
-        .particles_fitted(teeth, rim_depth, hold, dx, &placement.driven, layers)
+        .particles_fitted_pinned(
+            teeth,
+            rim_depth,
+            hold,
+            dx,
+            &placement.driven,
+            layers,
+            &[pin2],
+        )
         .map_err(with_key("gear_pair.driven"))?;
     let omega = placement.driver_spin * gp.driver_angular_velocity();
     let centre = placement.driver.centre;
@@ -256,7 +333,8 @@ fn gear_bodies<const D: usize>(
                 volume: f64,
                 surface: &[bool],
                 turning: bool,
-                fixed: Vec<bool>| {
+                fixed: Vec<bool>,
+                contact_surface: Vec<SurfaceChain<D>>| {
         let velocities = if turning {
             positions
                 .iter()
@@ -273,6 +351,7 @@ fn gear_bodies<const D: usize>(
             velocities,
             fixed,
             surface: surface.to_vec(),
+            contact_surface,
         }
     };
     let (driver, driven) = if D == 2 {
@@ -285,6 +364,7 @@ fn gear_bodies<const D: usize>(
                 &p1.on_surface,
                 true,
                 Vec::new(),
+                gear_surface(&p1),
             ),
             body(
                 "driven",
@@ -293,6 +373,7 @@ fn gear_bodies<const D: usize>(
                 &p2.on_surface,
                 false,
                 held(&p2),
+                gear_surface(&p2),
             ),
         )
     } else {
@@ -310,6 +391,7 @@ fn gear_bodies<const D: usize>(
                 &e1.on_surface,
                 true,
                 Vec::new(),
+                Vec::new(),
             ),
             body(
                 "driven",
@@ -318,6 +400,7 @@ fn gear_bodies<const D: usize>(
                 &e2.on_surface,
                 false,
                 held2,
+                Vec::new(),
             ),
         )
     };
@@ -333,14 +416,64 @@ fn gear_bodies<const D: usize>(
             ..f
         })
         .collect();
+    let plane_fillets = [
+        fillet_particles(pair.driver(), &p1, &placement.driver, teeth),
+        fillet_particles(pair.driven(), &p2, &placement.driven, teeth),
+    ];
+    // In 3D every layer of the extrusion repeats the plane model's particles.
+    let (n1, n2) = (p1.positions.len(), p2.positions.len());
+    let extruded = |plane: &[usize], n: usize, total: usize| -> Vec<usize> {
+        (0..total / n.max(1))
+            .flat_map(|layer| plane.iter().map(move |&k| layer * n + k))
+            .collect()
+    };
+    let fillets = [
+        extruded(&plane_fillets[0], n1, driver.positions.len()),
+        extruded(&plane_fillets[1], n2, driven.positions.len()),
+    ];
     let gm = GearModel {
         pair,
         placement,
         driver_omega: omega,
         driven_flank: flank,
         held_particles: held_count,
+        fillets,
     };
     Ok((driver, driven, gm))
+}
+
+/// The contact points of the placed pair on the driver's and the driven's outline (placement frame, before the
+/// driver turns through `gap`): the driver's is the point of its flank that reaches the contact point after
+/// turning on by gap / r_b1.
+fn contact_pins(
+    pair: &gear::GearPair,
+    placement: &gear::Placement,
+    gap: f64,
+) -> ([f64; 2], [f64; 2]) {
+    let c = placement.contact_point;
+    let o = placement.driver.centre;
+    let back = -placement.driver_spin * gap / pair.driver().base_radius();
+    let (s, co) = back.sin_cos();
+    let (x, y) = (c[0] - o[0], c[1] - o[1]);
+    ([o[0] + co * x - s * y, o[1] + s * x + co * y], c)
+}
+
+/// The contact surface of a surface-fitted gear model: its outline polylines (empty for a lattice model).
+fn gear_surface<const D: usize>(p: &gear::GearParticles) -> Vec<SurfaceChain<D>> {
+    p.surface_lines
+        .iter()
+        .map(|line| SurfaceChain {
+            particles: line.particles.clone(),
+            offsets: line
+                .particles
+                .iter()
+                .zip(&line.points)
+                .map(|(&k, q)| vector::<D>(&[q[0] - p.positions[k][0], q[1] - p.positions[k][1]]))
+                .collect(),
+            normals: line.normals.iter().map(|n| vector::<D>(n)).collect(),
+            closed: line.closed,
+        })
+        .collect()
 }
 
 fn simple_body<const D: usize>(
@@ -418,6 +551,7 @@ fn simple_body<const D: usize>(
         velocities,
         fixed,
         surface: Vec::new(),
+        contact_surface: crate::surfaces::shape_surface::<D>(&b.shape, &positions, dx),
     })
 }
 

@@ -1,7 +1,7 @@
 //! The run loop: builds the model, steps the solver, writes history, probes, snapshots, tooth profiles,
 //! the summary and the figures (DESIGN.md, "Outputs").
 
-use crate::case::{Case, ContactModel, Dimension, Formulation, KernelChoice};
+use crate::case::{Case, Dimension, Formulation, KernelChoice};
 use crate::checkpoint::{self as ckpt, Provenance, Segment};
 use crate::model::{self, GearModel, Model};
 use crate::output::{prepare_dir, write_atomic, Table};
@@ -317,10 +317,7 @@ impl<K: Kernel, const D: usize> RunSolver<D> for TotalLagrangianSolver<K, D> {
 
 /// The case-file name of the contact between bodies (`solver.contact`).
 fn contact_name(case: &Case) -> &'static str {
-    match case.solver.contact {
-        ContactModel::KernelRadius => "kernel_radius",
-        ContactModel::Penalty => "penalty",
-    }
+    case.solver.contact.name()
 }
 
 fn build_solver<S: RunSolver<D>, const D: usize>(case: &Case) -> AppResult<(Model<D>, S)> {
@@ -442,7 +439,10 @@ pub(crate) struct RunState<const D: usize> {
     pub(crate) provenance: Provenance,
 }
 
-fn history_columns(names: &[String], dim: usize) -> Vec<String> {
+/// Names of the gear bodies whose root stress the history records (empty without a gear pair).
+const GEAR_NAMES: [&str; 2] = ["driver", "driven"];
+
+fn history_columns(names: &[String], dim: usize, gears: bool) -> Vec<String> {
     let mut c: Vec<String> = [
         "time_s",
         "max_von_mises_pa",
@@ -474,8 +474,55 @@ fn history_columns(names: &[String], dim: usize) -> Vec<String> {
         "min_body_distance_m".to_string(),
         "contact_width_m".to_string(),
         "hourglass_energy_j".to_string(),
+        "max_contact_pressure_pa".to_string(),
     ]);
+    if gears {
+        c.extend(GEAR_NAMES.iter().map(|g| format!("{g}.root_stress_pa")));
+    }
     c
+}
+
+/// The solver's indices of each gear's fillet particles (empty without a gear pair).
+fn fillet_storage<const D: usize>(
+    solver: &impl Simulation<D>,
+    model: &Model<D>,
+) -> Vec<Vec<usize>> {
+    let Some(g) = &model.gear else {
+        return Vec::new();
+    };
+    let p = solver.particles();
+    let mut storage = vec![0usize; p.len()];
+    for (i, &o) in p.original_index.iter().enumerate() {
+        storage[o as usize] = i;
+    }
+    let mut first = 0;
+    g.fillets
+        .iter()
+        .zip(&model.bodies)
+        .map(|(fillet, body)| {
+            let v = fillet.iter().map(|&k| storage[first + k]).collect();
+            first += body.positions.len();
+            v
+        })
+        .collect()
+}
+
+/// Largest maximum principal stress among `particles` (sigma_zz included in plane strain), Pa.
+fn root_stress<const D: usize>(solver: &impl Simulation<D>, particles: &[usize]) -> f64 {
+    let p = solver.particles();
+    particles
+        .iter()
+        .map(|&i| {
+            let (values, _) = sph::math::symmetric_eigen(&p.stress[i]);
+            let top = values.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            if D == 2 {
+                top.max(p.stress_zz[i])
+            } else {
+                top
+            }
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
+        .max(0.0)
 }
 
 fn probe_columns(dim: usize) -> Vec<String> {
@@ -499,13 +546,15 @@ fn probe_columns(dim: usize) -> Vec<String> {
 
 impl<const D: usize> Recorder<D> {
     /// Appends a history row (and the probe rows); `distance` and `width` are its columns
-    /// `min_body_distance_m` and `contact_width_m`, followed by `hourglass_energy_j`.
+    /// `min_body_distance_m` and `contact_width_m`, followed by `hourglass_energy_j`,
+    /// `max_contact_pressure_pa` and the root stress of each gear over its `fillets` (solver indices).
     fn record_history(
         &mut self,
         solver: &impl Simulation<D>,
         model: &Model<D>,
         distance: f64,
         width: f64,
+        fillets: &[Vec<usize>],
     ) {
         let stats = body_stats(solver);
         let forces = solver.contact_forces();
@@ -538,7 +587,13 @@ impl<const D: usize> Recorder<D> {
             let v = b.com_velocity();
             row.extend(v.iter().copied());
         }
-        row.extend([distance, width, solver.hourglass_energy()]);
+        row.extend([
+            distance,
+            width,
+            solver.hourglass_energy(),
+            solver.max_contact_pressure(),
+        ]);
+        row.extend(fillets.iter().map(|f| root_stress(solver, f)));
         for b in &stats {
             if b.max_von_mises > self.peak.0 {
                 self.peak = (b.max_von_mises, solver.time(), b.max_von_mises_position);
@@ -751,7 +806,7 @@ fn run_model<S: RunSolver<D>, const D: usize>(
             prepare_dir(dir, opts.force)?;
             RunState::<D> {
                 rec: Recorder {
-                    history: Table::new(history_columns(&names, D)),
+                    history: Table::new(history_columns(&names, D, model.gear.is_some())),
                     probes: Table::new(probe_columns(D)),
                     pvd: Vec::new(),
                     frames: Vec::new(),
@@ -803,6 +858,7 @@ fn run_model<S: RunSolver<D>, const D: usize>(
     }
     write_case_toml(dir, case, &provenance_now(&st, &segment), None)?;
     let bar = progress_bar(opts.progress, end);
+    let fillets = fillet_storage(&solver, &model);
     let search = BODY_DISTANCE_SEARCH_SPACINGS * dx;
     // On resuming, the outputs of the checkpoint's step boundary were recorded before it was written.
     let mut skip_record = resumed;
@@ -828,7 +884,8 @@ fn run_model<S: RunSolver<D>, const D: usize>(
                     search
                 };
                 let width = contact_width(&solver, 1, dx);
-                st.rec.record_history(&solver, &model, distance, width);
+                st.rec
+                    .record_history(&solver, &model, distance, width, &fillets);
                 st.next_history += out.history_interval;
                 if distance < INTERPENETRATION_SPACINGS * dx {
                     break Outcome::Failed(interpenetration(&solver, &names, dx, search));
@@ -958,6 +1015,7 @@ fn run_model<S: RunSolver<D>, const D: usize>(
         "title": case.title,
         "dimension": D,
         "kernel": kernel_name,
+        "scheme": case.solver.scheme.name(),
         "formulation": S::FORMULATION,
         "contact": contact_name(case),
         "spacing_m": case.discretization.spacing,
@@ -978,11 +1036,30 @@ fn run_model<S: RunSolver<D>, const D: usize>(
         "failed": match &outcome { Outcome::Failed(f) => Some(f.message.clone()), _ => None },
         "failure": match &outcome { Outcome::Failed(f) => f.details.clone(), _ => serde_json::Value::Null },
     });
+    let column_peak = |name: &str| {
+        st.rec
+            .history
+            .column(name)
+            .unwrap_or_default()
+            .into_iter()
+            .fold(0.0, f64::max)
+    };
+    summary["peak_contact_force_n"] = column_peak("contact_force_n").into();
+    summary["peak_contact_pressure_pa"] = column_peak("max_contact_pressure_pa").into();
     let mut driven_pitch_radius = None;
     if let Some(g) = &model.gear {
         let (r1, r2) = g.pair.working_pitch_radii();
         driven_pitch_radius = Some(r2);
+        let roots: Vec<f64> = GEAR_NAMES
+            .iter()
+            .map(|n| column_peak(&format!("{n}.root_stress_pa")))
+            .collect();
+        summary["peak_root_stress_pa"] = roots.iter().cloned().fold(0.0, f64::max).into();
+        summary["peak_root_stress_by_gear_pa"] = json!({"driver": roots[0], "driven": roots[1]});
+        let (contact_radius, reduced) = contact_curvature(g);
         summary["gear_pair"] = json!({
+            "contact_radius_driven_m": contact_radius,
+            "reduced_radius_m": reduced,
             "center_distance_m": g.pair.centre_distance(),
             "working_pressure_angle_deg": g.pair.working_pressure_angle().to_degrees(),
             "contact_ratio": g.pair.contact_ratio(),
@@ -1050,6 +1127,21 @@ fn run_model<S: RunSolver<D>, const D: usize>(
             dir.display()
         ))),
     }
+}
+
+/// The radius of the first contact point on the driven gear and the reduced radius of curvature of the two
+/// involutes there, `rho_red = rho_1 rho_2 / (rho_1 + rho_2)` with `rho_i = sqrt(r_i^2 - r_bi^2)`, m.
+fn contact_curvature(g: &GearModel) -> (f64, f64) {
+    let c = g.placement.contact_point;
+    let radius = |centre: [f64; 2]| (c[0] - centre[0]).hypot(c[1] - centre[1]);
+    let (r1, r2) = (
+        radius(g.placement.driver.centre),
+        radius(g.placement.driven.centre),
+    );
+    let rho = |r: f64, rb: f64| (r * r - rb * rb).max(0.0).sqrt();
+    let rho1 = rho(r1, g.pair.driver().base_radius());
+    let rho2 = rho(r2, g.pair.driven().base_radius());
+    (r2, rho1 * rho2 / (rho1 + rho2))
 }
 
 /// The run's provenance as of now: wall time including this segment, the current segment's end time.

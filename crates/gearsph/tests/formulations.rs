@@ -131,7 +131,10 @@ fn total_lagrangian_with_kernel_radius_contact_is_refused() {
     let err = Case::from_toml(
         text,
         "block-impact",
-        &["solver.formulation=\"total_lagrangian\"".to_string()],
+        &[
+            "solver.formulation=\"total_lagrangian\"".to_string(),
+            "solver.contact=\"kernel_radius\"".to_string(),
+        ],
     )
     .unwrap_err()
     .to_string();

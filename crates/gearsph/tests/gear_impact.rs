@@ -28,18 +28,22 @@ fn peak(r: &RunResult) -> f64 {
     r.summary["peak_von_mises_pa"].as_f64().unwrap()
 }
 
-/// Known to fail (docs/validation.md): with the flanks put exactly in touch, the discrete contact engages pair by
-/// pair as the flanks approach by fractions of the lattice roughness, so the contact stiffens with the load;
-/// the Hertz contact width at these loads is a tenth of the spacing. Run with `--ignored` to see the ratios.
+/// The paper's scheme, known to fail (docs/validation.md): with the flanks put exactly in touch, the discrete
+/// contact engages pair by pair as the flanks approach by fractions of the lattice roughness, so the contact
+/// stiffens with the load; the Hertz contact width at these loads is a tenth of the spacing. Run with
+/// `--ignored` to see the ratios.
 #[test]
 #[ignore]
-fn peak_stress_is_linear_in_speed() {
+fn peak_stress_is_linear_in_speed_with_the_papers_scheme() {
     let p: Vec<f64> = [60, 120, 240]
         .iter()
         .map(|rpm| {
             peak(&run(
                 &format!("lin{rpm}"),
-                &[&format!("gear_pair.driver.speed_rpm={rpm}")],
+                &[
+                    &format!("gear_pair.driver.speed_rpm={rpm}"),
+                    "solver.scheme=\"paper\"",
+                ],
             ))
         })
         .collect();
@@ -51,8 +55,9 @@ fn peak_stress_is_linear_in_speed() {
     assert!((r2 / 2.0 - 1.0).abs() < 0.05 && (r4 / 4.0 - 1.0).abs() < 0.05);
 }
 
-/// With the penalty contact (updated-Lagrangian and total-Lagrangian) the contact is as stiff as the bulk from
-/// the first touch and the peak stress is linear in the impact speed (docs/validation.md, "Formulations compared").
+/// With the particle-pair penalty contact on the square lattice (updated-Lagrangian and total-Lagrangian; the
+/// paper's scheme otherwise) the contact is as stiff as the bulk from the first touch and the peak stress is
+/// linear in the impact speed (docs/validation.md, "Formulations compared").
 #[test]
 fn peak_stress_is_linear_in_speed_with_penalty_contact() {
     for formulation in ["updated_lagrangian", "total_lagrangian"] {
@@ -65,6 +70,7 @@ fn peak_stress_is_linear_in_speed_with_penalty_contact() {
                         &format!("gear_pair.driver.speed_rpm={rpm}"),
                         &format!("solver.formulation={formulation}"),
                         "solver.contact=penalty",
+                        "solver.scheme=\"paper\"",
                     ],
                 ))
             })
@@ -80,9 +86,13 @@ fn peak_stress_is_linear_in_speed_with_penalty_contact() {
     }
 }
 
+/// The paper's scheme.
 #[test]
 fn profile_maximum_lies_near_the_pitch_circle() {
-    let r = run("profile", &["gear_pair.driver.speed_rpm=240"]);
+    let r = run(
+        "profile",
+        &["gear_pair.driver.speed_rpm=240", "solver.scheme=\"paper\""],
+    );
     let prof = &r.summary["profiles"][0];
     let radius = prof["max_radius_m"].as_f64().unwrap();
     let pitch = r.driven_pitch_radius.unwrap();
@@ -95,6 +105,7 @@ fn profile_maximum_lies_near_the_pitch_circle() {
     assert!((radius - pitch).abs() < module, "{radius} vs {pitch}");
 }
 
+/// The paper's scheme: its flanks are put in touch at the particle level, then opened by the gap.
 #[test]
 fn contact_starts_when_the_gap_closes() {
     // At 2400 rpm the driver's flank closes a gap g along the line of action at omega r_b1.
@@ -113,6 +124,7 @@ fn contact_starts_when_the_gap_closes() {
             format!("solver.end_time={}", 1.5 * t_close),
             "output.profile_times=[]".to_string(),
             "solver.artificial_viscosity={ alpha = 0.0, beta = 0.0, epsilon = 0.01 }".to_string(),
+            "solver.scheme=\"paper\"".to_string(),
         ],
     )
     .unwrap();
@@ -144,6 +156,7 @@ fn contact_starts_when_the_gap_closes() {
     );
 }
 
+/// The paper's scheme.
 #[test]
 fn gears_never_interpenetrate() {
     let case = Case::from_toml(
@@ -152,6 +165,7 @@ fn gears_never_interpenetrate() {
         &[
             COARSE.to_string(),
             "gear_pair.driver.speed_rpm=240".to_string(),
+            "solver.scheme=\"paper\"".to_string(),
         ],
     )
     .unwrap();
@@ -185,6 +199,7 @@ fn three_d_mid_face_stress_matches_plane_strain() {
         "output.profile_times=[10e-6]",
         "solver.formulation=total_lagrangian",
         "solver.contact=penalty",
+        "gear_pair.surface_layers=0",
     ];
     let result = |name: &str, dimension: usize| {
         let mut o: Vec<String> = common.iter().map(|s| s.to_string()).collect();

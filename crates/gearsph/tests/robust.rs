@@ -198,11 +198,9 @@ fn injected_nan_fails_with_exit_3_and_keeps_the_last_good_state() {
     check_csv(&dir.join("probes.csv"));
     let history = String::from_utf8(read(&dir.join("history.csv"))).unwrap();
     assert!(history.lines().count() > 10 && !history.contains("NaN"));
-    assert!(history
-        .lines()
-        .next()
-        .unwrap()
-        .ends_with(",min_body_distance_m,contact_width_m,hourglass_energy_j"));
+    assert!(history.lines().next().unwrap().ends_with(
+        ",min_body_distance_m,contact_width_m,hourglass_energy_j,max_contact_pressure_pa"
+    ));
     // The last snapshot is the state after step 30, complete and finite.
     let last = s["last_snapshot"].as_str().unwrap();
     let fields = check_vtu(&dir.join(last)).unwrap();

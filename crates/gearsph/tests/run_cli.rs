@@ -142,11 +142,25 @@ fn bad_input_exits_with_code_2() {
             "run",
             "--set",
             "solver.formulation=\"total_lagrangian\"",
+            "--set",
+            "solver.contact=\"kernel_radius\"",
             "--out",
             out.to_str().unwrap()
         ]),
         2
     );
+    for bad in [
+        "solver.scheme=\"fast\"",
+        "solver.friction=-0.1",
+        "solver.friction=\"high\"",
+        "solver.contact=\"glue\"",
+    ] {
+        assert_eq!(
+            run(&["run", "--set", bad, "--out", out.to_str().unwrap()]),
+            2,
+            "{bad}"
+        );
+    }
     assert_eq!(run(&["check", "--set", "gear_pair.driver.teeth=3"]), 2);
     assert_eq!(run(&["run", "--threads", "0"]), 2);
     assert!(!out.exists(), "nothing is written for bad input");

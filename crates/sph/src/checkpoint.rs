@@ -818,6 +818,7 @@ mod tests {
                 velocities: vec![Vector::<2>::new(v, 0.0); n],
                 fixed: Vec::new(),
                 surface: Vec::new(),
+                contact_surface: Vec::new(),
             }
         };
         // Both blocks drift at 300 m/s, so that the neighbour list is rebuilt every few steps, and close at

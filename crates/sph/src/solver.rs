@@ -109,6 +109,9 @@ pub struct BodySetup<const D: usize> {
     pub fixed: Vec<bool>,
     /// Particles on the body's surface (empty: detected from the lattice, see [`detect_surface`]).
     pub surface: Vec<bool>,
+    /// The body's contact surface for the surface contact ([`crate::equations::surface_contact`]; empty:
+    /// none), particle indices into `positions`.
+    pub contact_surface: Vec<crate::equations::surface_contact::SurfaceChain<D>>,
 }
 
 /// A body as the solver keeps it.
@@ -731,6 +734,11 @@ pub trait Simulation<const D: usize> {
     fn hourglass_energy(&self) -> Real {
         0.0
     }
+    /// Largest normal contact pressure of the last evaluation, Pa: the surface contact's traction, or for the
+    /// particle contacts the largest contact force on one particle over dx^(D-1); 0 without contact.
+    fn max_contact_pressure(&self) -> Real {
+        0.0
+    }
 }
 
 impl<K: Kernel, const D: usize> Simulation<D> for Solver<K, D> {
@@ -764,6 +772,14 @@ impl<K: Kernel, const D: usize> Simulation<D> for Solver<K, D> {
             .iter()
             .map(|a| a.contact != Vector::<D>::zeros())
             .collect()
+    }
+    fn max_contact_pressure(&self) -> Real {
+        let area = self.settings.spacing.powi(D as i32 - 1);
+        self.acc
+            .iter()
+            .zip(&self.particles.mass)
+            .map(|(a, m)| a.contact.norm() * m / area)
+            .fold(0.0, Real::max)
     }
 }
 

@@ -87,6 +87,7 @@ fn plate_body(layers: usize) -> (BodySetup<2>, f64) {
         velocities,
         fixed,
         surface: Vec::new(),
+        contact_surface: Vec::new(),
     };
     (body, dx)
 }
@@ -284,6 +285,7 @@ fn ring(name: &str, centre: Vector<2>, dx: f64, vx: f64) -> BodySetup<2> {
         velocities: vec![Vector::<2>::new(vx, 0.0); count],
         fixed: Vec::new(),
         surface: Vec::new(),
+        contact_surface: Vec::new(),
     }
 }
 

@@ -48,6 +48,7 @@ fn cap(name: &str, radius: f64, side: f64, dx: f64, v: f64) -> BodySetup<2> {
         velocities: vec![Vector::<2>::new(0.0, -side * v); count],
         fixed: Vec::new(),
         surface,
+        contact_surface: Vec::new(),
     }
 }
 

@@ -145,10 +145,80 @@ pub enum Formulation {
 /// How bodies interact.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ContactModel {
-    /// Per-body-pair kernel radius, Imin & Geni (2014) eq. (13) (`"kernel_radius"`, default).
+    /// Per-body-pair kernel radius, Imin & Geni (2014) eq. (13) (`"kernel_radius"`, the paper's scheme).
     KernelRadius,
     /// Penalty forces between particles of different bodies (`"penalty"`).
     Penalty,
+    /// Surface-to-surface penalty contact at the bodies' exact surfaces (`"surface"`, the recommended scheme in
+    /// 2D; sph::equations::surface_contact).
+    Surface,
+}
+
+impl ContactModel {
+    /// The name in case files.
+    pub fn name(self) -> &'static str {
+        match self {
+            ContactModel::KernelRadius => "kernel_radius",
+            ContactModel::Penalty => "penalty",
+            ContactModel::Surface => "surface",
+        }
+    }
+}
+
+/// A set of numerical choices made together (`solver.scheme`); keys a case sets explicitly override it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scheme {
+    /// Total-Lagrangian SPH, surface contact and surface-fitted gear particles in 2D; total-Lagrangian with
+    /// particle-pair penalty contact on the lattice in 3D (`"recommended"`, default; docs/validation.md).
+    Recommended,
+    /// The paper's method: updated-Lagrangian SPH, kernel-radius contact (eq. 13), square lattice (`"paper"`).
+    Paper,
+}
+
+/// What a scheme sets, for a model of dimension `dimension`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SchemeChoices {
+    /// `solver.formulation`.
+    pub formulation: Formulation,
+    /// `solver.contact`.
+    pub contact: ContactModel,
+    /// `gear_pair.surface_layers`.
+    pub surface_layers: u32,
+}
+
+/// Surface-fitted layers of gears in the recommended scheme: two, so that the kernel support (2.4 dx) of a
+/// surface particle lies in fitted layers.
+pub const RECOMMENDED_SURFACE_LAYERS: u32 = 2;
+
+impl Scheme {
+    /// The choices of the scheme in `dimension`.
+    pub fn choices(self, dimension: Dimension) -> SchemeChoices {
+        match (self, dimension) {
+            (Scheme::Paper, _) => SchemeChoices {
+                formulation: Formulation::UpdatedLagrangian,
+                contact: ContactModel::KernelRadius,
+                surface_layers: RECOMMENDED_SURFACE_LAYERS,
+            },
+            (Scheme::Recommended, Dimension::Two) => SchemeChoices {
+                formulation: Formulation::TotalLagrangian,
+                contact: ContactModel::Surface,
+                surface_layers: RECOMMENDED_SURFACE_LAYERS,
+            },
+            (Scheme::Recommended, Dimension::Three) => SchemeChoices {
+                formulation: Formulation::TotalLagrangian,
+                contact: ContactModel::Penalty,
+                surface_layers: RECOMMENDED_SURFACE_LAYERS,
+            },
+        }
+    }
+
+    /// The name in case files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scheme::Recommended => "recommended",
+            Scheme::Paper => "paper",
+        }
+    }
 }
 
 /// Kernel correction at truncated supports.
@@ -211,10 +281,14 @@ pub struct SolverSettings {
     pub end_time: f64,
     /// `cfl`: Courant number of the time step, in (0, 1]. Default 0.3.
     pub cfl: f64,
-    /// `formulation`. Default `"updated_lagrangian"`.
+    /// `scheme`. Default `"recommended"`.
+    pub scheme: Scheme,
+    /// `formulation`. Default: the scheme's (`"total_lagrangian"`; the paper's `"updated_lagrangian"`).
     pub formulation: Formulation,
-    /// `contact`. Default `"kernel_radius"`.
+    /// `contact`. Default: the scheme's (`"surface"` in 2D, `"penalty"` in 3D; the paper's `"kernel_radius"`).
     pub contact: ContactModel,
+    /// `friction`: Coulomb friction coefficient of the surface contact, >= 0. Default 0.
+    pub friction: f64,
     /// `correction`. Default `"cspm"`.
     pub correction: Correction,
     /// `stress_rate`. Default `"jaumann"`.
@@ -387,7 +461,7 @@ impl GearPairSpec {
             teeth: TeethModelled::Count(1),
             rim: 1.0,
             hold_depth: 3.0,
-            surface_layers: 0,
+            surface_layers: RECOMMENDED_SURFACE_LAYERS,
             material: STEEL.to_string(),
             driver: DriverSpec {
                 teeth: 21,
@@ -567,8 +641,10 @@ impl Case {
             solver: SolverSettings {
                 end_time: 20e-6,
                 cfl: 0.3,
-                formulation: Formulation::UpdatedLagrangian,
-                contact: ContactModel::KernelRadius,
+                scheme: Scheme::Recommended,
+                formulation: Formulation::TotalLagrangian,
+                contact: ContactModel::Surface,
+                friction: 0.0,
                 correction: Correction::Cspm,
                 stress_rate: StressRate::Jaumann,
                 artificial_viscosity: ArtificialViscosity {

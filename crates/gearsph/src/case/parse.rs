@@ -17,8 +17,10 @@ const SECTION_KEYS: &[(&str, &[&str])] = &[
         &[
             "end_time",
             "cfl",
+            "scheme",
             "formulation",
             "contact",
+            "friction",
             "correction",
             "stress_rate",
             "artificial_viscosity",
@@ -105,7 +107,8 @@ pub(super) fn parse(doc: &toml::Table) -> Parsed {
     t.finish(&mut p, &|k| elsewhere("discretization", k));
 
     let mut t = root.table_or_empty(&mut p, "solver");
-    let solver = solver(&mut p, &mut t, &paper.solver);
+    let solver = solver(&mut p, &mut t, &paper.solver, domain.dimension);
+    let layers_default = solver.scheme.choices(domain.dimension).surface_layers;
     t.finish(&mut p, &|k| elsewhere("solver", k));
 
     let materials = materials(&mut p, &mut root);
@@ -113,7 +116,7 @@ pub(super) fn parse(doc: &toml::Table) -> Parsed {
     let has_bodies = matches!(doc.get("body"), Some(Value::Array(a)) if !a.is_empty());
     let gear_pair = if root.has("gear_pair") || !has_bodies {
         let mut t = root.table_or_empty(&mut p, "gear_pair");
-        let g = gear_pair(&mut p, &mut t);
+        let g = gear_pair(&mut p, &mut t, layers_default);
         t.finish(&mut p, &|k| elsewhere("gear_pair", k));
         Some(g)
     } else {
@@ -243,9 +246,24 @@ fn discretization(p: &mut Vec<Problem>, t: &mut TableReader, d: &Discretization)
     }
 }
 
-fn solver(p: &mut Vec<Problem>, t: &mut TableReader, d: &SolverSettings) -> SolverSettings {
+fn solver(
+    p: &mut Vec<Problem>,
+    t: &mut TableReader,
+    d: &SolverSettings,
+    dimension: Dimension,
+) -> SolverSettings {
     let end_time = t.number_or(p, "end_time", d.end_time);
     let cfl = t.number_or(p, "cfl", d.cfl);
+    let scheme = t.choice(
+        p,
+        "scheme",
+        &[
+            ("recommended", Scheme::Recommended),
+            ("paper", Scheme::Paper),
+        ],
+        d.scheme,
+    );
+    let by_scheme = scheme.choices(dimension);
     let formulation = t.choice(
         p,
         "formulation",
@@ -253,7 +271,7 @@ fn solver(p: &mut Vec<Problem>, t: &mut TableReader, d: &SolverSettings) -> Solv
             ("updated_lagrangian", Formulation::UpdatedLagrangian),
             ("total_lagrangian", Formulation::TotalLagrangian),
         ],
-        d.formulation,
+        by_scheme.formulation,
     );
     let contact = t.choice(
         p,
@@ -261,9 +279,11 @@ fn solver(p: &mut Vec<Problem>, t: &mut TableReader, d: &SolverSettings) -> Solv
         &[
             ("kernel_radius", ContactModel::KernelRadius),
             ("penalty", ContactModel::Penalty),
+            ("surface", ContactModel::Surface),
         ],
-        d.contact,
+        by_scheme.contact,
     );
+    let friction = t.number_or(p, "friction", d.friction);
     let correction = t.choice(
         p,
         "correction",
@@ -336,8 +356,10 @@ fn solver(p: &mut Vec<Problem>, t: &mut TableReader, d: &SolverSettings) -> Solv
     SolverSettings {
         end_time,
         cfl,
+        scheme,
         formulation,
         contact,
+        friction,
         correction,
         stress_rate,
         artificial_viscosity,
@@ -456,8 +478,11 @@ fn materials(p: &mut Vec<Problem>, root: &mut TableReader) -> Vec<Material> {
     out
 }
 
-fn gear_pair(p: &mut Vec<Problem>, t: &mut TableReader) -> GearPairSpec {
-    let d = GearPairSpec::paper();
+fn gear_pair(p: &mut Vec<Problem>, t: &mut TableReader, layers_default: u32) -> GearPairSpec {
+    let d = GearPairSpec {
+        surface_layers: layers_default,
+        ..GearPairSpec::paper()
+    };
     let contact = match t.value("contact") {
         None => d.contact,
         Some(Value::String(s)) if s == "pitch" => ContactPoint::Pitch,

@@ -112,6 +112,11 @@ pub(super) fn write(case: &Case, header_comment: &str) -> String {
     o.section("[solver]");
     o.key("end_time", number(s.end_time), "s");
     o.key("cfl", number(s.cfl), "");
+    o.key(
+        "scheme",
+        string(s.scheme.name()),
+        "\"recommended\" | \"paper\"; the keys below override it",
+    );
     let formulation = match s.formulation {
         Formulation::UpdatedLagrangian => "updated_lagrangian",
         Formulation::TotalLagrangian => "total_lagrangian",
@@ -121,14 +126,15 @@ pub(super) fn write(case: &Case, header_comment: &str) -> String {
         string(formulation),
         "\"updated_lagrangian\" | \"total_lagrangian\"",
     );
-    let contact = match s.contact {
-        ContactModel::KernelRadius => "kernel_radius",
-        ContactModel::Penalty => "penalty",
-    };
     o.key(
         "contact",
-        string(contact),
-        "\"kernel_radius\" | \"penalty\"",
+        string(s.contact.name()),
+        "\"surface\" | \"penalty\" | \"kernel_radius\"",
+    );
+    o.key(
+        "friction",
+        number(s.friction),
+        "Coulomb coefficient of the surface contact",
     );
     let correction = match s.correction {
         Correction::Cspm => "cspm",

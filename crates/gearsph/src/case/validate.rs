@@ -167,6 +167,47 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
         "fraction of critical damping",
     );
     c.positive("solver.penalty.distance", pc.distance, "in dx");
+    c.non_negative(
+        "solver.friction",
+        s.friction,
+        "Coulomb coefficient of the surface contact (solver.contact = \"surface\")",
+    );
+    if s.friction > 0.0 && s.contact != ContactModel::Surface {
+        c.problems.push(Problem::with_value(
+            "solver.friction",
+            fmt(s.friction),
+            "friction is a property of the surface contact; set solver.contact = \"surface\" or friction = 0",
+        ));
+    }
+    if s.contact == ContactModel::Surface {
+        if s.formulation != Formulation::TotalLagrangian {
+            c.problems.push(Problem::with_value(
+                "solver.contact",
+                "\"surface\"",
+                "the surface contact moves the surfaces with each particle's deformation gradient, which the \
+                 total-Lagrangian formulation computes: set solver.formulation = \"total_lagrangian\"",
+            ));
+        }
+        if case.domain.dimension == Dimension::Three {
+            c.problems.push(Problem::with_value(
+                "solver.contact",
+                "\"surface\"",
+                "the surface contact is implemented for 2D models; in 3D use \"penalty\"",
+            ));
+        }
+        if case
+            .gear_pair
+            .as_ref()
+            .is_some_and(|g| g.surface_layers == 0)
+        {
+            c.problems.push(Problem::with_value(
+                "gear_pair.surface_layers",
+                "0",
+                "the surface contact needs gears with surface-fitted layers (their outermost layer carries the \
+                 contact surface): at least 1",
+            ));
+        }
+    }
     if s.formulation == Formulation::TotalLagrangian && s.contact == ContactModel::KernelRadius {
         c.problems.push(Problem::with_value(
             "solver.contact",

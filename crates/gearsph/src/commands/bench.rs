@@ -60,6 +60,7 @@ fn blocks<const D: usize>(per_block: [usize; 3], dx: f64) -> Vec<BodySetup<D>> {
                 velocities: vec![Vector::<D>::from_fn(|a, _| if a == 0 { v } else { 0.0 }); n],
                 fixed: Vec::new(),
                 surface: Vec::new(),
+                contact_surface: Vec::new(),
             }
         })
         .collect()

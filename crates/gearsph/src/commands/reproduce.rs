@@ -20,8 +20,8 @@ pub struct ReproduceArgs {
     /// The 3D variant (one tooth pair extruded over the face width); much more costly.
     #[arg(long = "3d")]
     pub three_d: bool,
-    /// Which scheme to run: the paper's (updated-Lagrangian, kernel-radius contact), the recommended one
-    /// (total-Lagrangian, penalty contact; docs/validation.md), or both.
+    /// Which scheme to run: the paper's (updated-Lagrangian, kernel-radius contact, square lattice), the
+    /// recommended one (total-Lagrangian, surface contact, surface-fitted particles; docs/validation.md), or both.
     #[arg(long, value_enum, default_value_t = Scheme::Both)]
     pub scheme: Scheme,
     /// Override a key of every run's case (dotted path = TOML value); repeatable.
@@ -40,7 +40,7 @@ pub struct ReproduceArgs {
 pub enum Scheme {
     /// The paper's: updated-Lagrangian SPH with the kernel-radius contact (eq. 13).
     Paper,
-    /// Total-Lagrangian SPH with the penalty contact (docs/validation.md, "Formulations compared").
+    /// Total-Lagrangian SPH, surface contact, surface-fitted gear particles (docs/validation.md).
     Recommended,
     /// Both, the paper's first.
     Both,
@@ -57,20 +57,19 @@ struct SchemeRuns {
 }
 
 const PAPER: SchemeRuns = SchemeRuns {
-    title: "The paper's scheme: updated-Lagrangian SPH, kernel-radius contact (eq. 13)",
+    title:
+        "The paper's scheme: updated-Lagrangian SPH, kernel-radius contact (eq. 13), square lattice",
     label: "paper's scheme",
     subdir: "",
-    overrides: &[],
+    overrides: &["solver.scheme=\"paper\""],
 };
 
 const RECOMMENDED: SchemeRuns = SchemeRuns {
-    title: "The recommended scheme: total-Lagrangian SPH, penalty contact",
+    title:
+        "The recommended scheme: total-Lagrangian SPH, surface contact, surface-fitted particles",
     label: "recommended scheme",
     subdir: "recommended",
-    overrides: &[
-        "solver.formulation=total_lagrangian",
-        "solver.contact=penalty",
-    ],
+    overrides: &["solver.scheme=\"recommended\""],
 };
 
 impl Scheme {
@@ -114,8 +113,9 @@ pub fn reproduce_command(a: &ReproduceArgs) -> AppResult<()> {
 }
 
 const SCHEMES_NOTE: &str = "\nWhich to read: the paper's scheme reproduces the paper's method; its contact stiffens as \
-more particle pairs engage, so its stresses grow faster than the speed. The recommended scheme is linear in the \
-speed, agrees with 3D at mid face width and resists the tensile instability (docs/validation.md).\n";
+more particle pairs engage, so its stresses grow faster than the speed. The recommended scheme makes contact at \
+the gears' exact surfaces from the first step: its contact force and the stresses away from the contact are \
+linear in the speed at every instant, and it resists the tensile instability (docs/validation.md).\n";
 
 /// The three speeds with one scheme, each run's outputs in `out/paper-<rpm>rpm/`.
 fn run_speeds(

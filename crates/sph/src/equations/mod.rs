@@ -10,6 +10,7 @@ pub mod momentum;
 pub mod pair;
 pub mod pair_cache;
 pub mod penalty;
+pub mod surface_contact;
 pub mod viscosity;
 
 use crate::math::{Matrix, Real, Vector};

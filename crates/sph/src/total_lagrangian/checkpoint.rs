@@ -25,6 +25,7 @@ use crate::checkpoint::{
     write_particles, write_settings, ByteReader, ByteWriter, CheckpointError,
 };
 use crate::equations::penalty::PenaltySettings;
+use crate::equations::surface_contact::{SurfaceContactSettings, SurfaceContactState};
 use crate::kernel::Kernel;
 use crate::math::{Matrix, Real, Vector};
 use crate::neighbours::NeighbourList;
@@ -32,7 +33,7 @@ use crate::particles::Particles;
 use crate::solver::SolverSettings;
 
 /// Version of the byte format written by [`TlCheckpoint::to_bytes`]; other versions are refused.
-pub const TL_FORMAT_VERSION: u32 = 1;
+pub const TL_FORMAT_VERSION: u32 = 2;
 
 /// First bytes of a total-Lagrangian checkpoint.
 const TL_MAGIC: &[u8; 8] = b"SPHTLSTA";
@@ -72,6 +73,8 @@ pub struct TlCheckpoint<const D: usize> {
     pub rebuilds: u64,
     /// The time-step floor, s (checked on restore).
     pub dt_floor: Real,
+    /// The surface contact's state (empty without it).
+    pub surface: SurfaceContactState<D>,
 }
 
 fn same_vector_bits<const D: usize>(a: &[Vector<D>], b: &[Vector<D>]) -> bool {
@@ -101,6 +104,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             step: self.step,
             rebuilds: self.rebuilds,
             dt_floor: self.clock.floor(),
+            surface: self.surfaces.saved_state(),
         }
     }
 
@@ -141,7 +145,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
                 return mismatch(format!("{len} {what} for a model of {n} particles"));
             }
         }
-        let list_len = if self.has_contact() { n } else { 0 };
+        let list_len = if self.has_pair_contact() { n } else { 0 };
         if ck.list_positions.len() != list_len {
             return mismatch(format!(
                 "{} contact-list positions, {list_len} expected",
@@ -153,13 +157,26 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         {
             return mismatch("the reference configuration differs from the model's".into());
         }
+        let mut surfaces = self.surfaces.clone();
+        if !surfaces.restore_state(
+            ck.surface,
+            &ck.particles.position,
+            &ck.particles.velocity,
+            &ck.deformation,
+        ) {
+            return mismatch(format!(
+                "the surface-contact state does not fit the model's {} surface vertices",
+                self.surfaces.len()
+            ));
+        }
+        self.surfaces = surfaces;
         self.particles = ck.particles;
         self.deformation = ck.deformation;
         self.pk1_corrected = ck.pk1_corrected;
         self.internal = ck.internal;
         self.contact = ck.contact;
         self.list_positions = ck.list_positions;
-        if self.has_contact() {
+        if self.has_pair_contact() {
             let radius = self.tl.contact.contact_distance(self.settings.spacing) + self.skin();
             self.contact_list = NeighbourList::build(&self.list_positions, radius);
         }
@@ -185,6 +202,17 @@ impl<const D: usize> TlCheckpoint<D> {
         for x in [c.stiffness_scale, c.damping, c.distance, c.modulus] {
             w.f64(x);
         }
+        w.u64(u64::from(self.tl.surface.is_some()));
+        let s = self.tl.surface.unwrap_or_default();
+        for x in [
+            s.stiffness_scale,
+            s.damping,
+            s.friction,
+            s.modulus,
+            s.density,
+        ] {
+            w.f64(x);
+        }
         write_particles(&mut w, &self.particles);
         w.vectors(&self.reference);
         w.f64s(&self.volume0);
@@ -198,6 +226,9 @@ impl<const D: usize> TlCheckpoint<D> {
         w.u64(self.step);
         w.u64(self.rebuilds);
         w.f64(self.dt_floor);
+        w.vectors(&self.surface.friction);
+        w.vectors(&self.surface.force);
+        w.f64s(&self.surface.penetration);
         w.finish_with_checksum()
     }
 
@@ -220,11 +251,23 @@ impl<const D: usize> TlCheckpoint<D> {
             distance: r.f64()?,
             modulus: r.f64()?,
         };
+        let has_surface = r.u64()? != 0;
+        let surface_settings = SurfaceContactSettings {
+            stiffness_scale: r.f64()?,
+            damping: r.f64()?,
+            friction: r.f64()?,
+            modulus: r.f64()?,
+            density: r.f64()?,
+        };
         let particles = read_particles(&mut r)?;
         let ck = TlCheckpoint {
             kernel,
             settings,
-            tl: TlSettings { hourglass, contact },
+            tl: TlSettings {
+                hourglass,
+                contact,
+                surface: has_surface.then_some(surface_settings),
+            },
             particles,
             reference: r.vectors()?,
             volume0: r.f64s()?,
@@ -238,6 +281,11 @@ impl<const D: usize> TlCheckpoint<D> {
             step: r.u64()?,
             rebuilds: r.u64()?,
             dt_floor: r.f64()?,
+            surface: SurfaceContactState {
+                friction: r.vectors()?,
+                force: r.vectors()?,
+                penetration: r.f64s()?,
+            },
         };
         if !r.is_at_end() {
             return Err(corrupt("bytes left after the end".into()));
@@ -271,6 +319,7 @@ mod tests {
                 velocities: vec![Vector::<2>::new(v, 0.0); n],
                 fixed: Vec::new(),
                 surface: Vec::new(),
+                contact_surface: Vec::new(),
             }
         };
         // Both blocks drift at 300 m/s, so that the contact list is rebuilt every few steps, and close at
@@ -340,6 +389,7 @@ mod tests {
                 velocities: Vec::new(),
                 fixed: Vec::new(),
                 surface: Vec::new(),
+                contact_surface: Vec::new(),
             }],
         )
         .unwrap();

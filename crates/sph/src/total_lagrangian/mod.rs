@@ -28,6 +28,7 @@ pub mod reference;
 use crate::equations::momentum::Acceleration;
 use crate::equations::pair::KernelRadii;
 use crate::equations::penalty::{penalty_accelerations, penalty_contact_energy, PenaltySettings};
+use crate::equations::surface_contact::{SurfaceContact, SurfaceContactSettings};
 use crate::equations::FieldsView;
 use crate::error::{FailureSite, SphError};
 use crate::integrator;
@@ -56,8 +57,12 @@ pub const DEFAULT_HOURGLASS: Real = 1.0;
 pub struct TlSettings {
     /// Hourglass coefficient alpha of [`hourglass`] (0: off). Default [`DEFAULT_HOURGLASS`].
     pub hourglass: Real,
-    /// Penalty contact between bodies.
+    /// Particle-pair penalty contact between bodies (used when `surface` is `None`).
     pub contact: PenaltySettings,
+    /// Surface-to-surface contact ([`crate::equations::surface_contact`]) instead of the particle-pair penalty
+    /// contact; every body of a multi-body model must then have a contact surface
+    /// ([`BodySetup::contact_surface`]).
+    pub surface: Option<SurfaceContactSettings>,
 }
 
 impl Default for TlSettings {
@@ -65,6 +70,7 @@ impl Default for TlSettings {
         TlSettings {
             hourglass: DEFAULT_HOURGLASS,
             contact: PenaltySettings::default(),
+            surface: None,
         }
     }
 }
@@ -96,6 +102,7 @@ pub struct TotalLagrangianSolver<K: Kernel, const D: usize> {
     contact: Vec<Vector<D>>,
     contact_list: NeighbourList,
     list_positions: Vec<Vector<D>>,
+    surfaces: SurfaceContact<D>,
     clock: TimeStepControl,
     contact_dt: Real,
     time: Real,
@@ -114,6 +121,8 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         tl: TlSettings,
     ) -> Result<Self, SphError> {
         check_tl_settings(&tl)?;
+        let chains: Vec<_> = bodies.iter().map(|b| b.contact_surface.clone()).collect();
+        let body_sizes: Vec<usize> = bodies.iter().map(|b| b.positions.len()).collect();
         let Solver {
             settings,
             radii,
@@ -134,16 +143,38 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
                 .iter()
                 .map(|b| b.material.density * b.sound_speed * b.sound_speed),
         );
-        let tl = TlSettings { contact, ..tl };
-        let contact_dt = if bodies.len() > 1 {
-            let min_mass = particles
-                .mass
-                .iter()
-                .cloned()
-                .fold(Real::INFINITY, Real::min);
-            contact.stable_time_step::<D>(settings.spacing, min_mass, settings.cfl)
-        } else {
-            Real::INFINITY
+        let surface = tl.surface.map(|s| {
+            s.with_bodies(bodies.iter().map(|b| {
+                (
+                    b.material.density * b.sound_speed * b.sound_speed,
+                    b.material.density,
+                )
+            }))
+        });
+        let tl = TlSettings {
+            contact,
+            surface,
+            ..tl
+        };
+        let surfaces = match surface {
+            Some(_) if bodies.len() > 1 => {
+                surface_contact_of(&chains, &body_sizes, &particles, &reference, &bodies)?
+            }
+            _ => SurfaceContact::default(),
+        };
+        let contact_dt = match surface {
+            _ if bodies.len() < 2 => Real::INFINITY,
+            Some(s) => {
+                surfaces.stable_time_step(&s, settings.spacing, &particles.mass, settings.cfl)
+            }
+            None => {
+                let min_mass = particles
+                    .mass
+                    .iter()
+                    .cloned()
+                    .fold(Real::INFINITY, Real::min);
+                contact.stable_time_step::<D>(settings.spacing, min_mass, settings.cfl)
+            }
         };
         let hourglass_stiffness = bodies
             .iter()
@@ -169,6 +200,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             contact: vec![Vector::<D>::zeros(); n],
             contact_list: NeighbourList::default(),
             list_positions: Vec::new(),
+            surfaces,
             clock,
             contact_dt,
             time: 0.0,
@@ -197,7 +229,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             self.rebuild_contact_list();
         }
         self.stage_deformation();
-        self.stage_accelerations();
+        self.stage_accelerations(dt);
         self.kick(0.5 * dt);
         self.time += dt;
         self.step += 1;
@@ -227,7 +259,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
     pub fn refresh(&mut self) {
         self.rebuild_contact_list();
         self.stage_deformation();
-        self.stage_accelerations();
+        self.stage_accelerations(0.0);
     }
 
     /// The time step the next call to [`TotalLagrangianSolver::step`] will take: the CFL and acceleration
@@ -268,12 +300,18 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         self.bodies.len() > 1
     }
 
+    /// The particle-pair penalty contact is on (more than one body, no surface contact): it needs the contact
+    /// list.
+    fn has_pair_contact(&self) -> bool {
+        self.has_contact() && self.tl.surface.is_none()
+    }
+
     fn skin(&self) -> Real {
         self.settings.neighbour_skin * self.settings.spacing
     }
 
     fn needs_rebuild(&self) -> bool {
-        self.has_contact()
+        self.has_pair_contact()
             && integrator::moved_beyond(
                 &self.particles.position,
                 &self.list_positions,
@@ -283,7 +321,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
 
     /// The contact search: every pair closer than the contact distance plus the skin, at the current positions.
     fn rebuild_contact_list(&mut self) {
-        if !self.has_contact() {
+        if !self.has_pair_contact() {
             return;
         }
         let radius = self.tl.contact.contact_distance(self.settings.spacing) + self.skin();
@@ -332,7 +370,9 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         }
     }
 
-    fn stage_accelerations(&mut self) {
+    /// Internal and contact accelerations; `dt` is the step just taken (0 at set-up), over which the surface
+    /// contact's friction measures the slip.
+    fn stage_accelerations(&mut self, dt: Real) {
         let mut moments = std::mem::take(&mut self.hourglass_moments);
         self.evaluate_hourglass_moments(&mut moments);
         let p = &self.particles;
@@ -353,7 +393,19 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         };
         internal_accelerations::<K, D>(&inputs, &self.pairs, &settings, &mut self.internal);
         self.hourglass_moments = moments;
-        if self.has_contact() {
+        if let (Some(surface), true) = (self.tl.surface, self.has_contact()) {
+            let p = &self.particles;
+            self.surfaces
+                .update_geometry(&p.position, &p.velocity, &self.deformation);
+            self.contact.fill(Vector::<D>::zeros());
+            self.surfaces.add_accelerations(
+                &surface,
+                self.settings.spacing,
+                &p.mass,
+                dt,
+                &mut self.contact,
+            );
+        } else if self.has_contact() {
             let mut contact = std::mem::take(&mut self.contact);
             penalty_accelerations::<K, D>(
                 &self.fields(),
@@ -464,12 +516,34 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         if !self.has_contact() {
             return 0.0;
         }
+        if let Some(surface) = &self.tl.surface {
+            return self.surfaces.energy(surface, self.settings.spacing);
+        }
         penalty_contact_energy(
             &self.fields(),
             &self.contact_list,
             &self.tl.contact,
             self.settings.spacing,
         )
+    }
+
+    /// The surface contact's surfaces and state (empty without it).
+    pub fn contact_surfaces(&self) -> &SurfaceContact<D> {
+        &self.surfaces
+    }
+
+    /// Largest normal contact pressure of the last evaluation, Pa: of the surface contact, or for the
+    /// particle-pair contact the largest normal contact force per particle over dx^(D-1).
+    pub fn max_contact_pressure(&self) -> Real {
+        if self.tl.surface.is_some() {
+            return self.surfaces.max_pressure();
+        }
+        let area = self.settings.spacing.powi(D as i32 - 1);
+        self.contact
+            .iter()
+            .zip(&self.particles.mass)
+            .map(|(a, m)| a.norm() * m / area)
+            .fold(0.0, Real::max)
     }
 
     /// The bodies.
@@ -558,9 +632,75 @@ impl<K: Kernel, const D: usize> Simulation<D> for TotalLagrangianSolver<K, D> {
     fn hourglass_energy(&self) -> Real {
         TotalLagrangianSolver::hourglass_energy(self).iter().sum()
     }
+    fn max_contact_pressure(&self) -> Real {
+        TotalLagrangianSolver::max_contact_pressure(self)
+    }
+}
+
+/// The surface contact of the bodies' chains, with their particle indices mapped to the solver's order.
+fn surface_contact_of<const D: usize>(
+    chains: &[Vec<crate::equations::surface_contact::SurfaceChain<D>>],
+    body_sizes: &[usize],
+    particles: &Particles<D>,
+    reference: &[Vector<D>],
+    bodies: &[BodyInfo],
+) -> Result<SurfaceContact<D>, SphError> {
+    if D != 2 {
+        return Err(SphError::InvalidSetup(
+            "surface contact is implemented for 2D models; use the particle-pair penalty contact in 3D".into(),
+        ));
+    }
+    let mut new_index = vec![0u32; particles.len()];
+    for (i, &o) in particles.original_index.iter().enumerate() {
+        new_index[o as usize] = i as u32;
+    }
+    let mut first = 0;
+    let mut mapped = Vec::with_capacity(chains.len());
+    for (b, body_chains) in chains.iter().enumerate() {
+        if body_chains.is_empty() {
+            return Err(SphError::InvalidSetup(format!(
+                "body `{}` has no contact surface; the surface contact needs one on every body",
+                bodies[b].name
+            )));
+        }
+        let mut out = Vec::with_capacity(body_chains.len());
+        for chain in body_chains {
+            let n = chain.particles.len();
+            if chain.offsets.len() != n || chain.normals.len() != n || n < 2 {
+                return Err(SphError::InvalidSetup(format!(
+                    "body `{}`: a contact surface needs at least 2 vertices, each with an offset and a normal                      ({n} vertices, {} offsets, {} normals)",
+                    bodies[b].name,
+                    chain.offsets.len(),
+                    chain.normals.len()
+                )));
+            }
+            if let Some(&k) = chain.particles.iter().find(|&&k| k >= body_sizes[b]) {
+                return Err(SphError::InvalidSetup(format!(
+                    "body `{}`: contact-surface vertex on particle {k} of {}",
+                    bodies[b].name, body_sizes[b]
+                )));
+            }
+            let mut c = chain.clone();
+            for k in c.particles.iter_mut() {
+                *k = new_index[first + *k] as usize;
+            }
+            out.push(c);
+        }
+        mapped.push(out);
+        first += body_sizes[b];
+    }
+    Ok(SurfaceContact::new(&mapped, reference))
 }
 
 fn check_tl_settings(tl: &TlSettings) -> Result<(), SphError> {
+    if let Some(s) = &tl.surface {
+        if !s.is_valid() {
+            return Err(SphError::InvalidSetup(format!(
+                "surface contact: stiffness scale {}, damping {}, friction {}, modulus {} Pa and density {}                  kg/m^3 must be finite and non-negative",
+                s.stiffness_scale, s.damping, s.friction, s.modulus, s.density
+            )));
+        }
+    }
     let c = &tl.contact;
     let ok = tl.hourglass >= 0.0
         && tl.hourglass.is_finite()

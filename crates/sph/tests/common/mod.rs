@@ -30,6 +30,7 @@ pub fn block(
         velocities: vec![Vector::<2>::new(velocity[0], velocity[1]); n],
         fixed: Vec::new(),
         surface: Vec::new(),
+        contact_surface: Vec::new(),
     }
 }
 
@@ -62,6 +63,7 @@ pub fn block3(
         velocities: vec![Vector::<3>::new(velocity[0], velocity[1], velocity[2]); count],
         fixed: Vec::new(),
         surface: Vec::new(),
+        contact_surface: Vec::new(),
     }
 }
 
