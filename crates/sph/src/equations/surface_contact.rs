@@ -5,12 +5,17 @@
 //! attached to surface particles: vertex `v` of particle `p` lies at `y_v = x_p + F_p d_v`, with `d_v` the
 //! reference vector from the particle to the exact surface (the gear outline, a block's face), carried by the
 //! particle's deformation gradient `F_p`; its outward normal is `n_v ~ F_p^-T N_v`. A chain runs with the body on
-//! its left (counter-clockwise around the body).
+//! its left (counter-clockwise around the body). With the total-Lagrangian `F_p = I + [sum_j V0_j (u_j - u_p)
+//! (x) g_pj] B0_p` the vertex is an affine function of the displacements, `y_v = Y_v + sum_k c_vk u_k`
+//! (`c_vj = V0_j g_pj . B0_p d_v`, `c_vp = 1 - sum_j c_vj`): its velocity is `sum_k c_vk v_k`, and a force on
+//! it acts on the particles as `c_vk f` (the exact virtual work, so the contact is conservative and momentum is
+//! kept).
 //!
 //! **Gap.** Each vertex of one body (the slave) is projected onto the nearest segment of every other body's
-//! surface (the master): closest point `c` at parameter `eta` of segment `a b`, the master normal there
-//! interpolated from its vertices, `n = normalize((1 - eta) n_a + eta n_b)`, and the gap `g = (y_v - c) . n`
-//! (negative: penetration). Vertex-to-vertex at first touch (the gears' surfaces are sampled with a vertex on
+//! surface (the master): closest point `c` at parameter `eta` of segment `a b`, the segment's outward normal
+//! `n`, and the gap `g = (y_v - c) . n` (negative: penetration), the distance to the segment's line, whose
+//! gradient gives the forces `f n` on the slave and `-(1 - eta) f n`, `-eta f n` on `a` and `b` exactly (Wriggers
+//! 2006, sec. 8.3). Vertex-to-vertex at first touch (the gears' surfaces are sampled with a vertex on
 //! each side exactly at the contact point) this is the exact distance of the two outlines along the normal, so
 //! contact begins when the exact surfaces meet.
 //!
@@ -156,6 +161,12 @@ struct Contribution<const D: usize> {
 #[derive(Clone, Debug, Default)]
 pub struct SurfaceContact<const D: usize> {
     particle: Vec<u32>,
+    /// Reference positions Y of the vertices, m.
+    reference: Vec<Vector<D>>,
+    /// Start of each vertex's particle weights in `carriers`.
+    carrier_start: Vec<u32>,
+    /// The particles `k` that carry each vertex and their weights `c_vk` (summing to 1).
+    carriers: Vec<(u32, Real)>,
     body: Vec<u16>,
     offset0: Vec<Vector<D>>,
     normal0: Vec<Vector<D>>,
@@ -186,8 +197,14 @@ fn right_normal<const D: usize>(t: &Vector<D>) -> Vector<D> {
 
 impl<const D: usize> SurfaceContact<D> {
     /// Builds the contact surfaces: `chains[b]` are body `b`'s chains, with particle indices already mapped to the
-    /// solver's particle order. Positions and normals are set from the reference state (F = I).
-    pub fn new(chains: &[Vec<SurfaceChain<D>>], reference: &[Vector<D>]) -> Self {
+    /// solver's particle order; `carriers(p, d)` gives the particles and weights `c_k` that carry the point
+    /// `X_p + d` (`y = X_p + d + sum_k c_k u_k`, weights summing to 1). Positions and normals are set from the
+    /// reference state.
+    pub fn new(
+        chains: &[Vec<SurfaceChain<D>>],
+        reference: &[Vector<D>],
+        carriers: impl Fn(usize, &Vector<D>) -> Vec<(u32, Real)>,
+    ) -> Self {
         assert_eq!(D, 2, "surface contact is implemented in 2D");
         let mut s = SurfaceContact::<D>::default();
         for (b, body_chains) in chains.iter().enumerate() {
@@ -223,6 +240,13 @@ impl<const D: usize> SurfaceContact<D> {
         s.position = (0..n)
             .map(|v| reference[s.particle[v] as usize] + s.offset0[v])
             .collect();
+        s.reference = s.position.clone();
+        for v in 0..n {
+            s.carrier_start.push(s.carriers.len() as u32);
+            s.carriers
+                .extend(carriers(s.particle[v] as usize, &s.offset0[v]));
+        }
+        s.carrier_start.push(s.carriers.len() as u32);
         s.normal = s.normal0.clone();
         s.velocity = vec![Vector::<D>::zeros(); n];
         s.friction = vec![Vector::<D>::zeros(); n];
@@ -257,30 +281,47 @@ impl<const D: usize> SurfaceContact<D> {
         self.particle.is_empty()
     }
 
-    /// Moves the surface points with their particles: `y = x + F d`, `n ~ F^-T N`, `w = v`.
+    /// The particles carrying vertex `v` and their weights.
+    fn carriers_of(&self, v: usize) -> &[(u32, Real)] {
+        &self.carriers[self.carrier_start[v] as usize..self.carrier_start[v + 1] as usize]
+    }
+
+    /// Moves the surface points with their particles: `y = Y + sum_k c_k u_k` (`= x_p + F_p d`),
+    /// `w = sum_k c_k v_k`, `n ~ F_p^-T N`.
     pub fn update_geometry(
         &mut self,
         position: &[Vector<D>],
+        reference: &[Vector<D>],
         velocity: &[Vector<D>],
         deformation: &[Matrix<D>],
     ) {
-        let (particle, offset0, normal0) = (&self.particle, &self.offset0, &self.normal0);
-        self.position
+        let mut geometry = std::mem::take(&mut self.position);
+        let mut normals = std::mem::take(&mut self.normal);
+        let mut velocities = std::mem::take(&mut self.velocity);
+        geometry
             .par_iter_mut()
-            .zip(self.normal.par_iter_mut())
-            .zip(self.velocity.par_iter_mut())
+            .zip(normals.par_iter_mut())
+            .zip(velocities.par_iter_mut())
             .enumerate()
             .for_each(|(v, ((y, n), w))| {
-                let p = particle[v] as usize;
-                let f = &deformation[p];
-                *y = position[p] + f * offset0[v];
-                let cof = f.try_inverse().map(|inv| inv.transpose() * normal0[v]);
+                let (mut u, mut vel) = (Vector::<D>::zeros(), Vector::<D>::zeros());
+                for &(k, c) in self.carriers_of(v) {
+                    let k = k as usize;
+                    u += (position[k] - reference[k]) * c;
+                    vel += velocity[k] * c;
+                }
+                *y = self.reference[v] + u;
+                *w = vel;
+                let f = &deformation[self.particle[v] as usize];
+                let cof = f.try_inverse().map(|inv| inv.transpose() * self.normal0[v]);
                 *n = match cof {
                     Some(c) if c.norm() > 0.0 => c.normalize(),
-                    _ => normal0[v],
+                    _ => self.normal0[v],
                 };
-                *w = velocity[p];
             });
+        self.position = geometry;
+        self.normal = normals;
+        self.velocity = velocities;
     }
 
     /// The segment of master surface `facet` (its first vertex) as (start, end).
@@ -444,7 +485,12 @@ impl<const D: usize> SurfaceContact<D> {
             return none;
         }
         let (a, b) = self.segment(at.facet);
-        let n = ((1.0 - at.eta) * self.normal[a] + at.eta * self.normal[b]).normalize();
+        // The segment's own normal (outward: on the side of its vertices' normals), so that the gap is the
+        // distance to the segment's line and the forces below are its exact gradient.
+        let mut n = right_normal(&(self.position[b] - self.position[a])).normalize();
+        if n.dot(&(self.normal[a] + self.normal[b])) < 0.0 {
+            n = -n;
+        }
         if self.normal[v].dot(&n) >= 0.0 {
             return none;
         }
@@ -534,8 +580,13 @@ impl<const D: usize> SurfaceContact<D> {
             }
         }
         for (v, f) in self.force.iter().enumerate() {
-            let p = self.particle[v] as usize;
-            out[p] += f / mass[p];
+            if *f == Vector::<D>::zeros() {
+                continue;
+            }
+            for &(k, c) in self.carriers_of(v) {
+                let k = k as usize;
+                out[k] += f * (c / mass[k]);
+            }
         }
     }
 
@@ -570,8 +621,8 @@ impl<const D: usize> SurfaceContact<D> {
         self.pressures().into_iter().fold(0.0, Real::max)
     }
 
-    /// Time step of the contact: `2 cfl / omega` with `omega^2 = max_v 2 eps A_v / m_v`, s (infinite without
-    /// vertices or stiffness).
+    /// Time step of the contact: `2 cfl / omega` with `omega^2 = max_v 2 eps A_v sum_k c_vk^2 / m_k`, s (infinite
+    /// without vertices or stiffness).
     pub fn stable_time_step(
         &self,
         settings: &SurfaceContactSettings,
@@ -581,7 +632,14 @@ impl<const D: usize> SurfaceContact<D> {
     ) -> Real {
         let eps = settings.penalty(spacing);
         let omega2 = (0..self.len())
-            .map(|v| 2.0 * eps * self.area[v] / mass[self.particle[v] as usize])
+            .map(|v| {
+                let inertia: Real = self
+                    .carriers_of(v)
+                    .iter()
+                    .map(|&(k, c)| c * c / mass[k as usize])
+                    .sum();
+                2.0 * eps * self.area[v] * inertia
+            })
             .fold(0.0, Real::max);
         if omega2 > 0.0 {
             2.0 * cfl / omega2.sqrt()
@@ -621,6 +679,7 @@ impl<const D: usize> SurfaceContact<D> {
         &mut self,
         state: SurfaceContactState<D>,
         position: &[Vector<D>],
+        reference: &[Vector<D>],
         velocity: &[Vector<D>],
         deformation: &[Matrix<D>],
     ) -> bool {
@@ -631,7 +690,7 @@ impl<const D: usize> SurfaceContact<D> {
         self.friction = state.friction;
         self.force = state.force;
         self.penetration = state.penetration;
-        self.update_geometry(position, velocity, deformation);
+        self.update_geometry(position, reference, velocity, deformation);
         true
     }
 }
@@ -784,7 +843,7 @@ mod tests {
             *v = V::new(1.0, 0.0);
         }
         let f = vec![Matrix::<2>::identity(); reference.len()];
-        sc.update_geometry(&reference, &velocity, &f);
+        sc.update_geometry(&reference, &reference, &velocity, &f);
         let mut acc = vec![V::zeros(); reference.len()];
         // A large slip: the friction is mu times the normal force, against the slip.
         sc.add_accelerations(&s, dx, &mass, 1.0, &mut acc);
@@ -802,7 +861,7 @@ mod tests {
         assert!((total[0] / total[1] - 0.3).abs() < 1e-9, "{:?}", total);
         // A tiny slip sticks: the tangential force is the elastic one, below the limit.
         let (mut sc, _) = two_faces(dx, dx, g);
-        sc.update_geometry(&reference, &velocity, &f);
+        sc.update_geometry(&reference, &reference, &velocity, &f);
         let mut acc = vec![V::zeros(); reference.len()];
         sc.add_accelerations(&s, dx, &mass, 1e-12, &mut acc);
         let total = sum(&sc);

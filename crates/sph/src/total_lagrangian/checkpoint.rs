@@ -161,6 +161,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         if !surfaces.restore_state(
             ck.surface,
             &ck.particles.position,
+            &self.reference,
             &ck.particles.velocity,
             &ck.deformation,
         ) {

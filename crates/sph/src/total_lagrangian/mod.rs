@@ -28,7 +28,7 @@ pub mod reference;
 use crate::equations::momentum::Acceleration;
 use crate::equations::pair::KernelRadii;
 use crate::equations::penalty::{penalty_accelerations, penalty_contact_energy, PenaltySettings};
-use crate::equations::surface_contact::{SurfaceContact, SurfaceContactSettings};
+use crate::equations::surface_contact::{SurfaceChain, SurfaceContact, SurfaceContactSettings};
 use crate::equations::FieldsView;
 use crate::error::{FailureSite, SphError};
 use crate::integrator;
@@ -158,7 +158,20 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         };
         let surfaces = match surface {
             Some(_) if bodies.len() > 1 => {
-                surface_contact_of(&chains, &body_sizes, &particles, &reference, &bodies)?
+                let chains = mapped_chains(&chains, &body_sizes, &particles, &bodies)?;
+                // The weights of F_p d on the displacements (see the surface contact's module documentation).
+                let carriers = |p: usize, d: &Vector<D>| {
+                    let bd = correction[p] * d;
+                    let mut w: Vec<(u32, Real)> = pairs
+                        .of(p)
+                        .iter()
+                        .map(|q| (q.j, volume0[q.j as usize] * q.grad_w.dot(&bd)))
+                        .collect();
+                    let own = 1.0 - w.iter().map(|x| x.1).sum::<Real>();
+                    w.push((p as u32, own));
+                    w
+                };
+                SurfaceContact::new(&chains, &reference, carriers)
             }
             _ => SurfaceContact::default(),
         };
@@ -395,8 +408,12 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         self.hourglass_moments = moments;
         if let (Some(surface), true) = (self.tl.surface, self.has_contact()) {
             let p = &self.particles;
-            self.surfaces
-                .update_geometry(&p.position, &p.velocity, &self.deformation);
+            self.surfaces.update_geometry(
+                &p.position,
+                &self.reference,
+                &p.velocity,
+                &self.deformation,
+            );
             self.contact.fill(Vector::<D>::zeros());
             self.surfaces.add_accelerations(
                 &surface,
@@ -637,14 +654,13 @@ impl<K: Kernel, const D: usize> Simulation<D> for TotalLagrangianSolver<K, D> {
     }
 }
 
-/// The surface contact of the bodies' chains, with their particle indices mapped to the solver's order.
-fn surface_contact_of<const D: usize>(
-    chains: &[Vec<crate::equations::surface_contact::SurfaceChain<D>>],
+/// The bodies' contact-surface chains with their particle indices mapped to the solver's order, checked.
+fn mapped_chains<const D: usize>(
+    chains: &[Vec<SurfaceChain<D>>],
     body_sizes: &[usize],
     particles: &Particles<D>,
-    reference: &[Vector<D>],
     bodies: &[BodyInfo],
-) -> Result<SurfaceContact<D>, SphError> {
+) -> Result<Vec<Vec<SurfaceChain<D>>>, SphError> {
     if D != 2 {
         return Err(SphError::InvalidSetup(
             "surface contact is implemented for 2D models; use the particle-pair penalty contact in 3D".into(),
@@ -689,7 +705,7 @@ fn surface_contact_of<const D: usize>(
         mapped.push(out);
         first += body_sizes[b];
     }
-    Ok(SurfaceContact::new(&mapped, reference))
+    Ok(mapped)
 }
 
 fn check_tl_settings(tl: &TlSettings) -> Result<(), SphError> {

@@ -1,6 +1,7 @@
 //! Shared set-ups of the validation tests.
 #![allow(dead_code)]
 
+use sph::equations::surface_contact::SurfaceChain;
 use sph::{BodySetup, ElasticMaterial, Vector};
 
 /// A rectangle of nx x ny particles of spacing dx whose lower-left particle centre is at `origin + dx/2`.
@@ -31,6 +32,106 @@ pub fn block(
         fixed: Vec::new(),
         surface: Vec::new(),
         contact_surface: Vec::new(),
+    }
+}
+
+/// [`block`] with its contact surface: a closed counter-clockwise chain through the boundary particles, each
+/// vertex on the block's exact face dx/2 outside its particle (the corners on the corners).
+pub fn block_with_surface(
+    name: &str,
+    origin: [f64; 2],
+    nx: usize,
+    ny: usize,
+    dx: f64,
+    velocity: [f64; 2],
+) -> BodySetup<2> {
+    let mut b = block(name, origin, nx, ny, dx, velocity);
+    let index = |i: usize, j: usize| j * nx + i;
+    // Counter-clockwise: bottom row left to right, right column up, top row right to left, left column down.
+    let mut ring: Vec<(usize, usize)> = (0..nx).map(|i| (i, 0)).collect();
+    ring.extend((1..ny).map(|j| (nx - 1, j)));
+    ring.extend((0..nx - 1).rev().map(|i| (i, ny - 1)));
+    ring.extend((1..ny - 1).rev().map(|j| (0, j)));
+    let mut chain = SurfaceChain {
+        particles: Vec::new(),
+        offsets: Vec::new(),
+        normals: Vec::new(),
+        closed: true,
+    };
+    for (i, j) in ring {
+        let mut n = Vector::<2>::zeros();
+        if i == 0 {
+            n[0] -= 1.0;
+        }
+        if i == nx - 1 {
+            n[0] += 1.0;
+        }
+        if j == 0 {
+            n[1] -= 1.0;
+        }
+        if j == ny - 1 {
+            n[1] += 1.0;
+        }
+        chain.particles.push(index(i, j));
+        chain.offsets.push(n * (0.5 * dx));
+        chain.normals.push(n.normalize());
+    }
+    b.contact_surface = vec![chain];
+    b
+}
+
+/// A disc of steel with four surface-fitted rings (ring k at radius R - (k + 1/2) dx, round(2 pi r_k / dx)
+/// particles equally spaced) over a square lattice inside (nodes at least 0.7 dx within the deepest ring), every
+/// particle of volume dx^2; its contact surface is the circle, one vertex beside each particle of the outer ring.
+pub fn disc_with_surface(
+    name: &str,
+    centre: [f64; 2],
+    radius: f64,
+    dx: f64,
+    velocity: [f64; 2],
+) -> BodySetup<2> {
+    const RINGS: usize = 4;
+    let mut positions = Vec::new();
+    let mut chain = SurfaceChain {
+        particles: Vec::new(),
+        offsets: Vec::new(),
+        normals: Vec::new(),
+        closed: true,
+    };
+    for k in 0..RINGS {
+        let r = radius - (k as f64 + 0.5) * dx;
+        let n = (std::f64::consts::TAU * r / dx).round() as usize;
+        for i in 0..n {
+            let phi = std::f64::consts::TAU * i as f64 / n as f64;
+            let u = Vector::<2>::new(phi.cos(), phi.sin());
+            if k == 0 {
+                chain.particles.push(positions.len());
+                chain.offsets.push(u * (0.5 * dx));
+                chain.normals.push(u);
+            }
+            positions.push(Vector::<2>::new(centre[0], centre[1]) + u * r);
+        }
+    }
+    let inner = radius - (RINGS as f64 - 0.5 + 0.7) * dx;
+    let m = (inner / dx).ceil() as i64;
+    for j in -m..=m {
+        for i in -m..=m {
+            let p = Vector::<2>::new(i as f64 * dx, j as f64 * dx);
+            if p.norm() <= inner {
+                positions.push(Vector::<2>::new(centre[0], centre[1]) + p);
+            }
+        }
+    }
+    let count = positions.len();
+    BodySetup {
+        name: name.to_string(),
+        material: ElasticMaterial::STEEL,
+        positions,
+        particle_volume: dx * dx,
+        velocities: vec![Vector::<2>::new(velocity[0], velocity[1]); count],
+        fixed: Vec::new(),
+        surface: Vec::new(),
+        contact_surface: vec![chain],
     }
 }
 
