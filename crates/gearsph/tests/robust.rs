@@ -165,7 +165,11 @@ fn check_pvd(dir: &Path) -> usize {
 #[test]
 fn injected_nan_fails_with_exit_3_and_keeps_the_last_good_state() {
     let dir = temp_dir("nan");
-    let case = blocks(&SMALL);
+    // The paper's scheme: its stress is integrated state, so a NaN put into it stays (the total-Lagrangian
+    // stress is recomputed from the positions every step).
+    let mut o = SMALL.to_vec();
+    o.push("solver.scheme=\"paper\"");
+    let case = blocks(&o);
     let control = RunControl {
         fault: Some(Fault::NanStress {
             step: 30,

@@ -210,7 +210,14 @@ fn reproduce_writes_both_schemes_and_one_report() {
     )
     .unwrap();
     assert_eq!(summary["formulation"], "total_lagrangian");
-    assert_eq!(summary["contact"], "penalty");
+    assert_eq!(summary["contact"], "surface");
+    assert_eq!(summary["scheme"], "recommended");
+    let paper: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("paper-60rpm/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(paper["scheme"], "paper");
+    assert_eq!(paper["contact"], "kernel_radius");
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report.contains("## The paper's scheme"), "{report}");
     assert!(report.contains("## The recommended scheme"), "{report}");

@@ -197,7 +197,7 @@ impl Scheme {
             (Scheme::Paper, _) => SchemeChoices {
                 formulation: Formulation::UpdatedLagrangian,
                 contact: ContactModel::KernelRadius,
-                surface_layers: RECOMMENDED_SURFACE_LAYERS,
+                surface_layers: 0,
             },
             (Scheme::Recommended, Dimension::Two) => SchemeChoices {
                 formulation: Formulation::TotalLagrangian,
@@ -207,7 +207,7 @@ impl Scheme {
             (Scheme::Recommended, Dimension::Three) => SchemeChoices {
                 formulation: Formulation::TotalLagrangian,
                 contact: ContactModel::Penalty,
-                surface_layers: RECOMMENDED_SURFACE_LAYERS,
+                surface_layers: 0,
             },
         }
     }

@@ -744,8 +744,9 @@ mod tests {
         let offset = pa.len();
         cb.particles.iter_mut().for_each(|p| *p += offset);
         let reference: Vec<V> = pa.iter().chain(pb.iter()).cloned().collect();
+        let own = |p: usize, _: &V| vec![(p as u32, 1.0)];
         (
-            SurfaceContact::new(&[vec![ca], vec![cb]], &reference),
+            SurfaceContact::new(&[vec![ca], vec![cb]], &reference, own),
             reference,
         )
     }
