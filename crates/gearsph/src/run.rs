@@ -887,8 +887,18 @@ fn run_model<S: RunSolver<D>, const D: usize>(
                 st.rec
                     .record_history(&solver, &model, distance, width, &fillets);
                 st.next_history += out.history_interval;
-                if distance < INTERPENETRATION_SPACINGS * dx {
-                    break Outcome::Failed(interpenetration(&solver, &names, dx, search));
+                // With the surface contact the surfaces, not the particles, must not pass through each other:
+                // particles of lattice bodies may lie closer to their exact surface than dx/2.
+                match solver.surface_penetration() {
+                    Some((depth, particle)) if depth > INTERPENETRATION_SPACINGS * dx => {
+                        break Outcome::Failed(surface_interpenetration(
+                            &solver, &names, dx, depth, particle,
+                        ));
+                    }
+                    None if distance < INTERPENETRATION_SPACINGS * dx => {
+                        break Outcome::Failed(interpenetration(&solver, &names, dx, search));
+                    }
+                    _ => {}
                 }
             }
             if t >= st.next_snapshot - TIME_SLACK {
@@ -1305,6 +1315,47 @@ fn solver_failure(e: &SphError, good: (u64, f64), names: &[String]) -> Failure {
 }
 
 /// The failure of bodies that interpenetrate: the closest pair of particles of different bodies.
+/// The failure of a surface that penetrated another body's by `depth` at the surface point of `particle`.
+fn surface_interpenetration<const D: usize>(
+    solver: &impl Simulation<D>,
+    names: &[String],
+    dx: f64,
+    depth: f64,
+    particle: usize,
+) -> Failure {
+    let p = solver.particles();
+    let b = p.body[particle] as usize;
+    let name = names.get(b).cloned().unwrap_or_default();
+    let x = pad3(&p.position[particle]);
+    let message = format!(
+        "the surface of body `{name}` penetrates another body by {depth:.3e} m, more than \
+         {INTERPENETRATION_SPACINGS} dx = {:.3e} m, beside its particle {} at ({:.6e}, {:.6e}, {:.6e}) m, at step \
+         {}, t = {:.6e} s",
+        INTERPENETRATION_SPACINGS * dx,
+        p.original_index[particle],
+        x[0],
+        x[1],
+        x[2],
+        solver.step_count(),
+        solver.time()
+    );
+    Failure {
+        details: json!({
+            "kind": "interpenetration",
+            "message": message,
+            "step": solver.step_count(),
+            "time_s": solver.time(),
+            "particle": p.original_index[particle],
+            "body": b,
+            "body_name": name,
+            "position_m": x,
+            "penetration_m": depth,
+        }),
+        message,
+        recompute_to: None,
+    }
+}
+
 fn interpenetration<const D: usize>(
     solver: &impl Simulation<D>,
     names: &[String],

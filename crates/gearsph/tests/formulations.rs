@@ -23,10 +23,11 @@ const TRACTION_TOLERANCE: f64 = 0.10;
 const TRACTION_WINDOW: (f64, f64) = (0.2e-6, 0.6e-6);
 
 /// The combinations of `solver.formulation` and `solver.contact`.
-const COMBINATIONS: [(&str, &str); 3] = [
+const COMBINATIONS: [(&str, &str); 4] = [
     ("updated_lagrangian", "kernel_radius"),
     ("updated_lagrangian", "penalty"),
     ("total_lagrangian", "penalty"),
+    ("total_lagrangian", "surface"),
 ];
 
 fn temp_dir(name: &str) -> PathBuf {

@@ -739,6 +739,11 @@ pub trait Simulation<const D: usize> {
     fn max_contact_pressure(&self) -> Real {
         0.0
     }
+    /// With a surface contact: the deepest penetration of one body's surface into another's in the last
+    /// evaluation (m) and the particle carrying that surface point; `None` for contacts between particles.
+    fn surface_penetration(&self) -> Option<(Real, usize)> {
+        None
+    }
 }
 
 impl<K: Kernel, const D: usize> Simulation<D> for Solver<K, D> {

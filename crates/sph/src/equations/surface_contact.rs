@@ -616,6 +616,21 @@ impl<const D: usize> SurfaceContact<D> {
             .collect()
     }
 
+    /// The deepest penetration of a vertex into another body's surface in the last evaluation (m) and the particle
+    /// carrying that vertex; `(0, 0)` without contact.
+    pub fn deepest_penetration(&self) -> (Real, u32) {
+        self.penetration
+            .iter()
+            .enumerate()
+            .fold((0.0, 0), |best, (v, &g)| {
+                if g > best.0 {
+                    (g, self.particle[v])
+                } else {
+                    best
+                }
+            })
+    }
+
     /// Largest normal contact pressure of the last evaluation, Pa.
     pub fn max_pressure(&self) -> Real {
         self.pressures().into_iter().fold(0.0, Real::max)

@@ -652,6 +652,12 @@ impl<K: Kernel, const D: usize> Simulation<D> for TotalLagrangianSolver<K, D> {
     fn max_contact_pressure(&self) -> Real {
         TotalLagrangianSolver::max_contact_pressure(self)
     }
+    fn surface_penetration(&self) -> Option<(Real, usize)> {
+        self.tl.surface.map(|_| {
+            let (depth, particle) = self.surfaces.deepest_penetration();
+            (depth, particle as usize)
+        })
+    }
 }
 
 /// The bodies' contact-surface chains with their particle indices mapped to the solver's order, checked.
