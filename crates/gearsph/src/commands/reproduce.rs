@@ -82,6 +82,47 @@ impl Scheme {
     }
 }
 
+/// The window of the row-by-row linearity in report.md, s (the paper's Figs. 9-10 are at 10 us).
+const LINEARITY_WINDOW_S: f64 = 10e-6;
+
+/// The driver speed of a run, rpm.
+fn speed_of(r: &RunResult) -> f64 {
+    r.summary["gear_pair"]["driver_angular_velocity_rad_s"]
+        .as_f64()
+        .unwrap_or(f64::NAN)
+        .abs()
+}
+
+fn percent(x: Option<f64>) -> String {
+    x.map_or_else(|| "n/a".to_string(), |v| format!("{:.3}%", 100.0 * v))
+}
+
+/// The largest relative deviation of `column` of `scaled` from `factor` times `base` over the history rows
+/// within [`LINEARITY_WINDOW_S`] where `base` exceeds `threshold` of its peak there; `None` if the column is
+/// missing or zero.
+fn row_deviation(
+    base: &RunResult,
+    scaled: &RunResult,
+    column: &str,
+    factor: f64,
+    threshold: f64,
+) -> Option<f64> {
+    let t = base.history.column("time_s")?;
+    let a = base.history.column(column)?;
+    let b = scaled.history.column(column)?;
+    let rows = t.iter().take_while(|&&t| t <= LINEARITY_WINDOW_S * (1.0 + 1e-9)).count();
+    let rows = rows.min(a.len()).min(b.len());
+    let peak = a[..rows].iter().cloned().fold(0.0, f64::max);
+    (peak > 0.0).then(|| {
+        a[..rows]
+            .iter()
+            .zip(&b[..rows])
+            .filter(|(x, _)| **x > threshold * peak)
+            .map(|(x, y)| (y / (factor * x) - 1.0).abs())
+            .fold(0.0, f64::max)
+    })
+}
+
 /// The three speeds of the paper.
 pub const SPEEDS_RPM: [f64; 3] = [60.0, 120.0, 240.0];
 
@@ -223,10 +264,51 @@ fn report_text(runs: &[(String, RunResult)]) -> String {
             (pr - pitch) * 1e3
         );
     }
+    let _ = writeln!(
+        s,
+        "\n| speed | peak contact pressure [MPa] | peak root stress, driven [MPa] | peak root stress, driver [MPa] |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|");
+    for (label, r) in runs {
+        let sm = &r.summary;
+        let _ = writeln!(
+            s,
+            "| {label} | {:.3} | {:.3} | {:.3} |",
+            sm["peak_contact_pressure_pa"].as_f64().unwrap_or(f64::NAN) * 1e-6,
+            sm["peak_root_stress_by_gear_pa"]["driven"]
+                .as_f64()
+                .unwrap_or(f64::NAN)
+                * 1e-6,
+            sm["peak_root_stress_by_gear_pa"]["driver"]
+                .as_f64()
+                .unwrap_or(f64::NAN)
+                * 1e-6,
+        );
+    }
+    if let Some((_, first)) = runs.first() {
+        let _ = writeln!(
+            s,
+            "\nLinearity row by row over 0-{:.0} us, against the first speed times the speed ratio: the largest \
+             deviation of `contact_force_n` (rows above 2% of its peak) and of `driven.root_stress_pa` (rows above \
+             5%):",
+            LINEARITY_WINDOW_S * 1e6
+        );
+        let base_rpm = speed_of(first);
+        for (label, r) in runs.iter().skip(1) {
+            let factor = speed_of(r) / base_rpm;
+            let _ = writeln!(
+                s,
+                "- {label}: contact force {}, driven root stress {}",
+                percent(row_deviation(first, r, "contact_force_n", factor, 0.02)),
+                percent(row_deviation(first, r, "driven.root_stress_pa", factor, 0.05))
+            );
+        }
+    }
     if let Some(b) = base {
         let _ = writeln!(
             s,
-            "\nLinearity of the peak von Mises stress in the impact speed (ideal: 1, 2, 4):"
+            "\nLinearity of the peak von Mises stress in the impact speed (ideal: 1, 2, 4; the contact stress itself \
+             is Hertzian and grows as the square root of the force where the contact is resolved):"
         );
         for (label, r) in runs {
             let _ = writeln!(
