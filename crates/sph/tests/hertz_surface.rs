@@ -94,14 +94,11 @@ fn study(dx: f64, speed: f64, end: f64, print_curve: bool) -> HertzRun {
         // Mean vertical displacement of a body's deepest particles (the far side of the cap).
         let p = s.particles();
         let x0 = s.reference_positions();
-        let (mut sum, mut n) = (0.0, 0);
-        for i in 0..p.len() {
-            if p.body[i] == body && (x0[i][1].abs() - DEPTH).abs() < 1.5 * dx {
-                sum += p.position[i][1] - x0[i][1];
-                n += 1;
-            }
-        }
-        sum / n as f64
+        let deep: Vec<f64> = (0..p.len())
+            .filter(|&i| p.body[i] == body && (x0[i][1].abs() - DEPTH).abs() < 1.5 * dx)
+            .map(|i| p.position[i][1] - x0[i][1])
+            .collect();
+        deep.iter().sum::<f64>() / deep.len() as f64
     };
     let (mut ratios, mut widest) = (Vec::new(), 0.0f64);
     let mut next_print = 0.0;

@@ -110,7 +110,10 @@ fn row_deviation(
     let t = base.history.column("time_s")?;
     let a = base.history.column(column)?;
     let b = scaled.history.column(column)?;
-    let rows = t.iter().take_while(|&&t| t <= LINEARITY_WINDOW_S * (1.0 + 1e-9)).count();
+    let rows = t
+        .iter()
+        .take_while(|&&t| t <= LINEARITY_WINDOW_S * (1.0 + 1e-9))
+        .count();
     let rows = rows.min(a.len()).min(b.len());
     let peak = a[..rows].iter().cloned().fold(0.0, f64::max);
     (peak > 0.0).then(|| {
@@ -300,7 +303,13 @@ fn report_text(runs: &[(String, RunResult)]) -> String {
                 s,
                 "- {label}: contact force {}, driven root stress {}",
                 percent(row_deviation(first, r, "contact_force_n", factor, 0.02)),
-                percent(row_deviation(first, r, "driven.root_stress_pa", factor, 0.05))
+                percent(row_deviation(
+                    first,
+                    r,
+                    "driven.root_stress_pa",
+                    factor,
+                    0.05
+                ))
             );
         }
     }

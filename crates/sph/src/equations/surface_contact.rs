@@ -454,7 +454,7 @@ impl<const D: usize> SurfaceContact<D> {
             add(hi.facet, 0.0, hi.eta, &mut weights);
         }
         let total: Real = weights.iter().map(|w| w.1).sum();
-        if !(total > 1e-9 * self.longest) {
+        if total.is_nan() || total <= 1e-9 * self.longest {
             return point();
         }
         for w in &mut weights {
@@ -787,17 +787,13 @@ mod tests {
         // Interior vertices, away from the ends of the overlap of the two faces.
         let inside = |y: &V| y[0] > 3e-3 && y[0] < 0.03;
         let mut checked = 0;
-        for v in 0..sc.len() {
-            if inside(&sc.position[v]) {
-                assert!(
-                    (p[v] - eps * g).abs() < 1e-9 * eps * g,
-                    "vertex {v} at {:?}: pressure {} against {}",
-                    sc.position[v],
-                    p[v],
-                    eps * g
-                );
-                checked += 1;
-            }
+        for (y, pressure) in sc.position.iter().zip(&p).filter(|(y, _)| inside(y)) {
+            assert!(
+                (pressure - eps * g).abs() < 1e-9 * eps * g,
+                "vertex at {y:?}: pressure {pressure} against {}",
+                eps * g
+            );
+            checked += 1;
         }
         assert!(checked > 50, "{checked} vertices checked");
         // Momentum: the forces sum to zero.
