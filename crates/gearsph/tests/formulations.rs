@@ -147,21 +147,39 @@ fn total_lagrangian_with_kernel_radius_contact_is_refused() {
 
 #[test]
 fn interrupted_and_resumed_total_lagrangian_run_matches_bit_for_bit() {
+    // The particle-pair penalty contact, and the surface contact with friction and sliding (its friction state
+    // is part of the checkpoint).
+    for (label, contact) in [
+        ("penalty", vec!["solver.contact=\"penalty\""]),
+        (
+            "surface",
+            vec![
+                "solver.contact=\"surface\"",
+                "solver.friction=0.3",
+                "body[left].velocity=[0.5, 0.3]",
+            ],
+        ),
+    ] {
+        resumed_run_matches(label, &contact);
+    }
+}
+
+fn resumed_run_matches(label: &str, contact: &[&str]) {
     let text = gearsph::case::embedded::get("block-impact").unwrap().text;
     let overrides: Vec<String> = [
         "solver.formulation=\"total_lagrangian\"",
-        "solver.contact=\"penalty\"",
         "discretization.spacing=0.5e-3",
         "solver.end_time=2e-6",
         "output.snapshot_interval=0.5e-6",
     ]
     .iter()
+    .chain(contact)
     .map(|s| s.to_string())
     .collect();
     let case = Case::from_toml(text, "block-impact", &overrides).unwrap();
-    let whole = temp_dir("tl-whole");
+    let whole = temp_dir(&format!("tl-whole-{label}"));
     run_case_with(&case, &RunOptions::new(&whole), &RunControl::default()).unwrap();
-    let parts = temp_dir("tl-parts");
+    let parts = temp_dir(&format!("tl-parts-{label}"));
     let stopping = RunControl {
         stop_at_time: Some(0.9e-6),
         ..RunControl::default()
@@ -182,7 +200,7 @@ fn interrupted_and_resumed_total_lagrangian_run_matches_bit_for_bit() {
         assert_eq!(
             std::fs::read(whole.join(f)).unwrap(),
             std::fs::read(parts.join(f)).unwrap(),
-            "{f}"
+            "{label}: {f}"
         );
     }
     for d in [whole, parts] {
