@@ -11,10 +11,24 @@ use rayon::prelude::*;
 /// Most cells a grid may have per particle before the cell size is enlarged (keeps memory O(N) for sparse sets).
 const MAX_CELLS_PER_PARTICLE: usize = 8;
 
+/// Offsets of a flat (CSR) list from the lengths of its rows: `offsets[0] = 0`, `offsets[i + 1] = offsets[i] +
+/// len_i`. In `usize`: 3D models of 5-8e7 particles (below the model-size cap) hold more than 2^32 pairs, where
+/// `u32` offsets would wrap and silently corrupt the lists.
+pub fn csr_offsets(lengths: impl ExactSizeIterator<Item = usize>) -> Vec<usize> {
+    let mut offsets = Vec::with_capacity(lengths.len() + 1);
+    offsets.push(0usize);
+    let mut total = 0usize;
+    for len in lengths {
+        total += len;
+        offsets.push(total);
+    }
+    offsets
+}
+
 /// A flat neighbour list.
 #[derive(Clone, Debug, Default)]
 pub struct NeighbourList {
-    offsets: Vec<u32>,
+    offsets: Vec<usize>,
     indices: Vec<u32>,
     owners: Vec<u32>,
     radius: Real,
@@ -45,15 +59,10 @@ impl NeighbourList {
                 out
             })
             .collect();
-        let mut offsets = Vec::with_capacity(n + 1);
-        offsets.push(0u32);
-        let mut total = 0u32;
-        for l in &lists {
-            total += l.len() as u32;
-            offsets.push(total);
-        }
-        let mut indices = Vec::with_capacity(total as usize);
-        let mut owners = Vec::with_capacity(total as usize);
+        let offsets = csr_offsets(lists.iter().map(Vec::len));
+        let total = offsets[n];
+        let mut indices = Vec::with_capacity(total);
+        let mut owners = Vec::with_capacity(total);
         for (i, l) in lists.into_iter().enumerate() {
             indices.extend_from_slice(&l);
             owners.extend(std::iter::repeat_n(i as u32, l.len()));
@@ -69,7 +78,7 @@ impl NeighbourList {
     /// Neighbours of particle `i`.
     #[inline]
     pub fn of(&self, i: usize) -> &[u32] {
-        &self.indices[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+        &self.indices[self.offsets[i]..self.offsets[i + 1]]
     }
 
     /// Every directed pair `(i, j)` of the list, in list order.
@@ -83,7 +92,7 @@ impl NeighbourList {
     /// The positions of particle `i`'s neighbours in the flat index array.
     #[inline]
     pub fn range(&self, i: usize) -> std::ops::Range<usize> {
-        self.offsets[i] as usize..self.offsets[i + 1] as usize
+        self.offsets[i]..self.offsets[i + 1]
     }
 
     /// Number of particles the list was built for.
@@ -242,6 +251,16 @@ impl<const D: usize> CellGrid<D> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn offsets_past_four_billion_pairs_do_not_wrap() {
+        // Three rows of 2e9 pairs each (only the lengths exist): a u32 offset would wrap after the second.
+        let offsets = csr_offsets([2_000_000_000usize; 3].into_iter());
+        assert_eq!(
+            offsets,
+            vec![0, 2_000_000_000, 4_000_000_000, 6_000_000_000]
+        );
+    }
 
     fn pseudo_random_points<const D: usize>(n: usize, seed: u64) -> Vec<Vector<D>> {
         let mut s = seed;

@@ -690,7 +690,8 @@ fn mapped_chains<const D: usize>(
             let n = chain.particles.len();
             if chain.offsets.len() != n || chain.normals.len() != n || n < 2 {
                 return Err(SphError::InvalidSetup(format!(
-                    "body `{}`: a contact surface needs at least 2 vertices, each with an offset and a normal                      ({n} vertices, {} offsets, {} normals)",
+                    "body `{}`: a contact surface needs at least 2 vertices, each with an offset and a normal \
+                     ({n} vertices, {} offsets, {} normals)",
                     bodies[b].name,
                     chain.offsets.len(),
                     chain.normals.len()
@@ -718,7 +719,8 @@ fn check_tl_settings(tl: &TlSettings) -> Result<(), SphError> {
     if let Some(s) = &tl.surface {
         if !s.is_valid() {
             return Err(SphError::InvalidSetup(format!(
-                "surface contact: stiffness scale {}, damping {}, friction {}, modulus {} Pa and density {}                  kg/m^3 must be finite and non-negative",
+                "surface contact: stiffness scale {}, damping {}, friction {}, modulus {} Pa and density {} \
+                 kg/m^3 must be finite and non-negative",
                 s.stiffness_scale, s.damping, s.friction, s.modulus, s.density
             )));
         }

@@ -28,7 +28,7 @@ pub struct ReferencePair<const D: usize> {
 /// pairs), in the deterministic order of [`NeighbourList`]. Never rebuilt: the TL neighbourhood is fixed.
 #[derive(Clone, Debug, Default)]
 pub struct ReferencePairs<const D: usize> {
-    offsets: Vec<u32>,
+    offsets: Vec<usize>,
     pairs: Vec<ReferencePair<D>>,
 }
 
@@ -61,12 +61,10 @@ impl<const D: usize> ReferencePairs<D> {
                     .collect()
             })
             .collect();
-        let mut offsets = Vec::with_capacity(reference.len() + 1);
-        offsets.push(0u32);
-        let mut pairs = Vec::new();
+        let offsets = crate::neighbours::csr_offsets(per_particle.iter().map(Vec::len));
+        let mut pairs = Vec::with_capacity(offsets[per_particle.len()]);
         for p in per_particle {
             pairs.extend_from_slice(&p);
-            offsets.push(pairs.len() as u32);
         }
         ReferencePairs { offsets, pairs }
     }
@@ -74,7 +72,7 @@ impl<const D: usize> ReferencePairs<D> {
     /// The pairs of particle `i`.
     #[inline]
     pub fn of(&self, i: usize) -> &[ReferencePair<D>] {
-        &self.pairs[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+        &self.pairs[self.offsets[i]..self.offsets[i + 1]]
     }
 
     /// Number of particles.
