@@ -395,18 +395,18 @@ impl Gear {
         // Pins in the gear frame, with their offsets onto layer 0.
         let pins: Vec<([f64; 2], Node)> = pins
             .iter()
-            .map(|&p| {
+            .filter_map(|&p| {
                 let g = to_gear(p);
-                let n = nodes[nearest.index(g)].n;
-                (
+                let n = nodes[nearest.index(g)?].n;
+                Some((
                     [g[0] - 0.5 * dx * n[0], g[1] - 0.5 * dx * n[1]],
                     Node { p: g, n },
-                )
+                ))
             })
             .collect();
 
-        // (layer, curve of the layer, point); curves numbered across layers.
-        let mut layer_points: Vec<(usize, usize, [f64; 2])> = Vec::new();
+        // (layer, curve of the layer, whether it closes, point); curves numbered across layers.
+        let mut layer_points: Vec<(usize, usize, bool, [f64; 2])> = Vec::new();
         let mut curve_id = 0;
         for k in 0..layers {
             let d = (k as f64 + 0.5) * dx;
@@ -415,12 +415,13 @@ impl Gear {
                 .iter()
                 .map(|&q| outline.in_wedge(q) && !grid.any_closer(q, d * (1.0 - 1e-9)))
                 .collect();
-            for mut curve in join_runs(&points, &keep, outline.closed, dx) {
-                if k == 0 {
-                    pin_corners(&mut curve, &pins, dx);
-                }
+            let mut curves = join_runs(&points, &keep, outline.closed, dx);
+            if k == 0 {
+                pin_corners(&mut curves, &pins, dx);
+            }
+            for curve in curves {
                 for q in place(&curve, dx) {
-                    layer_points.push((k, curve_id, q));
+                    layer_points.push((k, curve_id, curve.closed, q));
                 }
                 curve_id += 1;
             }
@@ -465,7 +466,7 @@ impl Gear {
             }
         };
         let mut lines: Vec<(usize, SurfaceLine)> = Vec::new();
-        for &(k, curve, q) in &layer_points {
+        for &(k, curve, closed, q) in &layer_points {
             if !admit(q) {
                 continue;
             }
@@ -481,7 +482,7 @@ impl Gear {
                             particles: Vec::new(),
                             points: Vec::new(),
                             normals: Vec::new(),
-                            closed: outline.closed,
+                            closed,
                         },
                     ));
                 }
@@ -513,20 +514,25 @@ impl Gear {
     }
 }
 
-/// Makes the point of `curve` nearest to each pin's offset (within a spacing) that offset exactly, and a corner,
-/// so that [`place`] puts a particle on it.
-fn pin_corners(curve: &mut Curve, pins: &[([f64; 2], Node)], dx: f64) {
+/// Makes the point of the curves nearest to each pin's offset (within a spacing; one point of one curve) that
+/// offset exactly, and a corner, so that [`place`] puts a particle on it.
+fn pin_corners(curves: &mut [Curve], pins: &[([f64; 2], Node)], dx: f64) {
     for (offset, _) in pins {
-        let best = curve
-            .pts
+        let best = curves
             .iter()
             .enumerate()
-            .map(|(i, &p)| (i, dist(p, *offset)))
-            .min_by(|a, b| a.1.total_cmp(&b.1));
-        if let Some((i, d)) = best {
+            .flat_map(|(c, curve)| {
+                curve
+                    .pts
+                    .iter()
+                    .enumerate()
+                    .map(move |(i, &p)| (c, i, dist(p, *offset)))
+            })
+            .min_by(|a, b| a.2.total_cmp(&b.2));
+        if let Some((c, i, d)) = best {
             if d < dx {
-                curve.pts[i] = *offset;
-                curve.corner[i] = true;
+                curves[c].pts[i] = *offset;
+                curves[c].corner[i] = true;
             }
         }
     }
@@ -559,8 +565,8 @@ impl<'a> NearestNode<'a> {
     }
 
     /// Index of the sample nearest to `q` (searching rings of cells outwards until one is found and the ring
-    /// beyond cannot hold a nearer one).
-    fn index(&self, q: [f64; 2]) -> usize {
+    /// beyond cannot hold a nearer one); `None` if no sample lies within 64 cells.
+    fn index(&self, q: [f64; 2]) -> Option<usize> {
         let key = (
             (q[0] / self.cell).floor() as i64,
             (q[1] / self.cell).floor() as i64,
@@ -588,18 +594,45 @@ impl<'a> NearestNode<'a> {
                 break;
             }
         }
-        best.0
+        (best.0 != usize::MAX).then_some(best.0)
     }
 
-    /// The foot of `q` on the outline: the nearest sample, moved along its tangent to beside `q`, with its normal.
+    /// The foot of `q` on the outline: its projection on the nearest of the sample segments around the nearest
+    /// sample (two on either side, so that a corner, where two pieces share a point, is seen from both), with the
+    /// normal interpolated along that segment. `q` itself with a zero normal (refused by the solver) if no sample
+    /// is near.
     fn foot(&self, q: [f64; 2]) -> Node {
-        let s = self.nodes[self.index(q)];
-        let t = [-s.n[1], s.n[0]];
-        let along = dot(sub(q, s.p), t);
-        Node {
-            p: [s.p[0] + along * t[0], s.p[1] + along * t[1]],
-            n: s.n,
+        let Some(s) = self.index(q) else {
+            return Node { p: q, n: [0.0; 2] };
+        };
+        let mut best = (f64::INFINITY, self.nodes[s]);
+        let last = self.nodes.len() - 1;
+        for k in s.saturating_sub(2)..(s + 2).min(last) {
+            let (a, b) = (self.nodes[k], self.nodes[k + 1]);
+            let t = sub(b.p, a.p);
+            let l2 = dot(t, t);
+            if l2 == 0.0 {
+                continue;
+            }
+            let w = (dot(sub(q, a.p), t) / l2).clamp(0.0, 1.0);
+            let p = [a.p[0] + w * t[0], a.p[1] + w * t[1]];
+            let d = dist(p, q);
+            if d < best.0 {
+                let n = [
+                    (1.0 - w) * a.n[0] + w * b.n[0],
+                    (1.0 - w) * a.n[1] + w * b.n[1],
+                ];
+                let len = n[0].hypot(n[1]);
+                best = (
+                    d,
+                    Node {
+                        p,
+                        n: [n[0] / len, n[1] / len],
+                    },
+                );
+            }
         }
+        best.1
     }
 }
 

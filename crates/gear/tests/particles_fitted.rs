@@ -391,3 +391,62 @@ fn refusals_name_layers() {
         "spacing"
     );
 }
+
+/// The contact surface of a fitted model: one vertex beside each particle of the outermost layer, on the exact
+/// outline (within 1e-4 dx) with a unit normal pointing out of the gear, dx/2 from its particle (corners
+/// excepted); a pinned flank point is a vertex exactly, beside a particle dx/2 inside; open for a sector.
+#[test]
+fn surface_lines_lie_on_the_outline_with_a_vertex_on_each_pin() {
+    let g = gear(21);
+    let dx = 0.2e-3;
+    let pose = pose();
+    let cell = fine_cell(&g);
+    // A pin on tooth 0's right flank at the reference radius, placed.
+    let r = g.reference_radius();
+    let pin_gear = g.flank_point(Flank::Right, r).unwrap();
+    let pin = pose.apply(pin_gear);
+    let p = g
+        .particles_fitted_pinned(Teeth::Sector(1), M, 0.5e-3, dx, &pose, 2, &[pin])
+        .unwrap();
+    assert_eq!(p.surface_lines.len(), 1);
+    let line = &p.surface_lines[0];
+    assert!(!line.closed);
+    assert!(
+        line.particles.len() > 100,
+        "{} vertices",
+        line.particles.len()
+    );
+    let (mut worst, mut pinned, mut off_half) = (0.0f64, false, 0usize);
+    for ((&k, &y), &n) in line.particles.iter().zip(&line.points).zip(&line.normals) {
+        let q = to_gear(y, &pose);
+        // Only the vertices over the tooth's cell (the sector's root lands reach beyond the cell).
+        if q[0].abs() < 0.45 * 2.0 * PI * g.root_radius() / 21.0 {
+            worst = worst.max(polyline_distance(q, &cell) / dx);
+        }
+        assert!((n[0].hypot(n[1]) - 1.0).abs() < 1e-9);
+        let x = p.positions[k];
+        let out = [y[0] - x[0], y[1] - x[1]];
+        // The normal points from the particle out to its vertex.
+        assert!(out[0] * n[0] + out[1] * n[1] > 0.0);
+        if (out[0].hypot(out[1]) / dx - 0.5).abs() > 1e-3 {
+            off_half += 1;
+        }
+        if (y[0] - pin[0]).hypot(y[1] - pin[1]) < 1e-9 * dx {
+            pinned = true;
+            assert!((out[0].hypot(out[1]) / dx - 0.5).abs() < 1e-6);
+        }
+    }
+    println!(
+        "{} vertices: largest distance from the exact outline {worst:.2e} dx, {off_half} not dx/2 from their \
+         particle (corners), pin found: {pinned}",
+        line.particles.len()
+    );
+    assert!(pinned, "no vertex on the pin");
+    assert!(worst < 1e-4, "{worst}");
+    assert!(off_half <= 8, "{off_half}");
+    // A whole gear: closed lines.
+    let all = g
+        .particles_fitted_pinned(Teeth::All, M, 0.5e-3, dx, &pose, 1, &[pin])
+        .unwrap();
+    assert!(!all.surface_lines.is_empty() && all.surface_lines.iter().all(|l| l.closed));
+}

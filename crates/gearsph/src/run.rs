@@ -1285,6 +1285,7 @@ fn solver_failure(e: &SphError, good: (u64, f64), names: &[String]) -> Failure {
     let (kind, site) = match e {
         SphError::NonFinite { site, .. } => ("non_finite", Some(site)),
         SphError::MovedTooFar { site, .. } => ("moved_too_far", Some(site)),
+        SphError::SurfacePassedThrough { site, .. } => ("interpenetration", Some(site)),
         SphError::TimeStepCollapsed { .. } => ("time_step_collapsed", None),
         _ => ("solver_error", None),
     };

@@ -57,6 +57,14 @@ pub enum SphError {
         /// Where and when.
         site: FailureSite,
     },
+    /// A surface point of one body passed through another body's surface (deeper than the contact's reach).
+    #[error("a surface point passed {depth:.3e} m through another body's surface: {site}")]
+    SurfacePassedThrough {
+        /// Depth below the other body's surface, m.
+        depth: Real,
+        /// The particle carrying the surface point; where and when.
+        site: FailureSite,
+    },
     /// The time step fell below its floor.
     #[error("the time step collapsed to {dt:.3e} s (floor {floor:.3e} s) at step {step}, t = {time:.6e} s")]
     TimeStepCollapsed {

@@ -8,8 +8,7 @@
 //! its left (counter-clockwise around the body). With the total-Lagrangian `F_p = I + [sum_j V0_j (u_j - u_p)
 //! (x) g_pj] B0_p` the vertex is an affine function of the displacements, `y_v = Y_v + sum_k c_vk u_k`
 //! (`c_vj = V0_j g_pj . B0_p d_v`, `c_vp = 1 - sum_j c_vj`): its velocity is `sum_k c_vk v_k`, and a force on
-//! it acts on the particles as `c_vk f` (the exact virtual work, so the contact is conservative and momentum is
-//! kept).
+//! it acts on the particles as `c_vk f` (its exact virtual work; linear momentum is kept).
 //!
 //! **Gap.** Each vertex of one body (the slave) is projected onto the nearest segment of every other body's
 //! surface (the master): closest point `c` at parameter `eta` of segment `a b`, the segment's outward normal
@@ -31,6 +30,9 @@
 //! the image of that piece on the master surface, with the master's linear shape functions integrated exactly
 //! over it. A uniform pressure between flat faces with unlike spacings therefore loads both faces uniformly
 //! (the contact patch test), and linear momentum is exact (each force has its equal and opposite reaction).
+//! The spread differs from the exact gradient of the contact energy (`-(1 - eta) f n`, `-eta f n` on the
+//! master's vertices) by forces that sum to zero but have a small moment, so energy and angular momentum are
+//! conserved only up to it: 0.2% of the energy on discs sliding through an impact (docs/validation.md).
 //!
 //! **Symmetry.** Every body is slave and master in turn; the two passes are averaged (each with weight 1/2), so
 //! neither surface is privileged.
@@ -150,6 +152,15 @@ struct Projection {
     beyond_end: bool,
 }
 
+/// What one slave vertex's pass finds: its contribution, its new friction force, its penetration (0 out of
+/// contact), and the depth by which it lies beyond the contact's reach inside a facing segment (it passed through).
+struct PassResult<const D: usize> {
+    contribution: Option<Contribution<D>>,
+    friction: Vector<D>,
+    penetration: Real,
+    passed_through: Real,
+}
+
 /// What one slave vertex's pass does: its force (weight 1/2 included) and the opposite forces on master vertices.
 struct Contribution<const D: usize> {
     slave: u32,
@@ -185,6 +196,9 @@ pub struct SurfaceContact<const D: usize> {
     force: Vec<Vector<D>>,
     /// Penetration of each vertex as slave from the last evaluation (0 out of contact), m.
     penetration: Vec<Real>,
+    /// Depth of each vertex that lies inside a facing segment of another body beyond the contact's reach in the
+    /// last evaluation (it passed through; 0 for the others), m.
+    passed_through: Vec<Real>,
 }
 
 /// Outward normal of a 2D segment direction `t` (body on the left).
@@ -252,6 +266,7 @@ impl<const D: usize> SurfaceContact<D> {
         s.friction = vec![Vector::<D>::zeros(); n];
         s.force = vec![Vector::<D>::zeros(); n];
         s.penetration = vec![0.0; n];
+        s.passed_through = vec![0.0; n];
         s.area = (0..n)
             .map(|v| {
                 let half = |u: u32| {
@@ -426,12 +441,12 @@ impl<const D: usize> SurfaceContact<D> {
             }
             None
         };
-        let (lo, hi) = if reaches(p, q).is_some() {
-            (p, q)
-        } else if reaches(q, p).is_some() {
-            (q, p)
-        } else {
-            return point();
+        // The shorter way round (on a small closed chain both directions reach).
+        let (lo, hi) = match (reaches(p, q), reaches(q, p)) {
+            (Some(a), Some(b)) if b < a => (q, p),
+            (Some(_), _) => (p, q),
+            (None, Some(_)) => (q, p),
+            (None, None) => return point(),
         };
         let mut weights: Vec<(u32, Real)> = Vec::new();
         let add = |facet: u32, e0: Real, e1: Real, weights: &mut Vec<(u32, Real)>| {
@@ -475,8 +490,13 @@ impl<const D: usize> SurfaceContact<D> {
         dashpot: Real,
         mu: Real,
         dt: Real,
-    ) -> (Option<Contribution<D>>, Vector<D>, Real) {
-        let none = (None, Vector::<D>::zeros(), 0.0);
+    ) -> PassResult<D> {
+        let none = PassResult {
+            contribution: None,
+            friction: Vector::<D>::zeros(),
+            penetration: 0.0,
+            passed_through: 0.0,
+        };
         let y = self.position[v];
         let Some(at) = self.closest(grid, &y, self.body[v], radius) else {
             return none;
@@ -485,9 +505,13 @@ impl<const D: usize> SurfaceContact<D> {
             return none;
         }
         let (a, b) = self.segment(at.facet);
+        let length = (self.position[b] - self.position[a]).norm();
+        if length == 0.0 {
+            return none;
+        }
         // The segment's own normal (outward: on the side of its vertices' normals), so that the gap is the
         // distance to the segment's line and the forces below are its exact gradient.
-        let mut n = right_normal(&(self.position[b] - self.position[a])).normalize();
+        let mut n = right_normal(&(self.position[b] - self.position[a])) / length;
         if n.dot(&(self.normal[a] + self.normal[b])) < 0.0 {
             n = -n;
         }
@@ -496,9 +520,14 @@ impl<const D: usize> SurfaceContact<D> {
         }
         let c = self.position[a] + (self.position[b] - self.position[a]) * at.eta;
         let gap = (y - c).dot(&n);
-        let reach = MAX_PENETRATION * (self.position[b] - self.position[a]).norm();
-        if gap >= 0.0 || -gap > reach {
+        if gap >= 0.0 {
             return none;
+        }
+        if -gap > MAX_PENETRATION * length {
+            return PassResult {
+                passed_through: -gap,
+                ..none
+            };
         }
         let w_rel =
             self.velocity[v] - ((1.0 - at.eta) * self.velocity[a] + at.eta * self.velocity[b]);
@@ -533,15 +562,16 @@ impl<const D: usize> SurfaceContact<D> {
             .into_iter()
             .map(|(u, w)| (u, -force * w))
             .collect();
-        (
-            Some(Contribution {
+        PassResult {
+            contribution: Some(Contribution {
                 slave: v as u32,
                 force,
                 reactions,
             }),
-            tangential,
-            -gap,
-        )
+            friction: tangential,
+            penetration: -gap,
+            passed_through: 0.0,
+        }
     }
 
     /// Contact accelerations: adds each vertex's contact force divided by its particle's mass to `out` (which the
@@ -569,10 +599,11 @@ impl<const D: usize> SurfaceContact<D> {
         for f in self.force.iter_mut() {
             *f = Vector::<D>::zeros();
         }
-        for (v, (contribution, tangential, penetration)) in results.into_iter().enumerate() {
-            self.friction[v] = tangential;
-            self.penetration[v] = penetration;
-            if let Some(c) = contribution {
+        for (v, r) in results.into_iter().enumerate() {
+            self.friction[v] = r.friction;
+            self.penetration[v] = r.penetration;
+            self.passed_through[v] = r.passed_through;
+            if let Some(c) = r.contribution {
                 self.force[c.slave as usize] += c.force;
                 for (u, f) in c.reactions {
                     self.force[u as usize] += f;
@@ -629,6 +660,30 @@ impl<const D: usize> SurfaceContact<D> {
                     best
                 }
             })
+    }
+
+    /// The deepest vertex that passed through another body's surface in the last evaluation (depth beyond the
+    /// contact's reach of half a segment, m, and its particle), if any: the surfaces can no longer be separated.
+    pub fn passed_through(&self) -> Option<(Real, u32)> {
+        self.passed_through
+            .iter()
+            .enumerate()
+            .filter(|(_, &d)| d > 0.0)
+            .fold(None, |best: Option<(Real, u32)>, (v, &d)| match best {
+                Some((b, _)) if b >= d => best,
+                _ => Some((d, self.particle[v])),
+            })
+    }
+
+    /// Which particles carry a surface point that had a contact force in the last evaluation.
+    pub fn particles_in_contact(&self, particles: usize) -> Vec<bool> {
+        let mut flags = vec![false; particles];
+        for (v, f) in self.force.iter().enumerate() {
+            if *f != Vector::<D>::zeros() {
+                flags[self.particle[v] as usize] = true;
+            }
+        }
+        flags
     }
 
     /// Largest normal contact pressure of the last evaluation, Pa.
@@ -810,6 +865,22 @@ mod tests {
         sc.add_accelerations(&settings(), dx, &mass, 0.0, &mut acc);
         assert!(acc.iter().all(|a| *a == V::zeros()));
         assert_eq!(sc.energy(&settings(), dx), 0.0);
+    }
+
+    #[test]
+    fn a_face_pushed_through_the_other_is_reported_not_pushed_back() {
+        let dx = 1e-3;
+        let (mut sc, reference) = two_faces(dx, dx, 0.6 * dx);
+        let mass = vec![1.0; reference.len()];
+        let mut acc = vec![V::zeros(); reference.len()];
+        sc.add_accelerations(&settings(), dx, &mass, 0.0, &mut acc);
+        let (depth, _) = sc.passed_through().expect("reported");
+        assert!((depth - 0.6 * dx).abs() < 1e-12);
+        assert!(acc.iter().all(|a| *a == V::zeros()));
+        // Within reach it is a contact, not a failure.
+        let (mut sc, _) = two_faces(dx, dx, 0.4 * dx);
+        sc.add_accelerations(&settings(), dx, &mass, 0.0, &mut acc);
+        assert!(sc.passed_through().is_none());
     }
 
     #[test]

@@ -243,6 +243,12 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         }
         self.stage_deformation();
         self.stage_accelerations(dt);
+        if let Some((depth, particle)) = self.surfaces.passed_through() {
+            return Err(SphError::SurfacePassedThrough {
+                depth,
+                site: self.site(particle as usize),
+            });
+        }
         self.kick(0.5 * dt);
         self.time += dt;
         self.step += 1;
@@ -641,6 +647,10 @@ impl<K: Kernel, const D: usize> Simulation<D> for TotalLagrangianSolver<K, D> {
         TotalLagrangianSolver::nominal_dt(self)
     }
     fn in_contact(&self) -> Vec<bool> {
+        if self.tl.surface.is_some() {
+            // The particles beside the contact, not every carrier of their surface points.
+            return self.surfaces.particles_in_contact(self.particles.len());
+        }
         self.contact
             .iter()
             .map(|c| *c != Vector::<D>::zeros())
@@ -695,6 +705,16 @@ fn mapped_chains<const D: usize>(
                     bodies[b].name,
                     chain.offsets.len(),
                     chain.normals.len()
+                )));
+            }
+            if let Some(k) = chain
+                .normals
+                .iter()
+                .position(|n| !(n.norm() > 0.0 && n.iter().all(|x| x.is_finite())))
+            {
+                return Err(SphError::InvalidSetup(format!(
+                    "body `{}`: contact-surface vertex {k} has no outward normal (a part one particle thin?)",
+                    bodies[b].name
                 )));
             }
             if let Some(&k) = chain.particles.iter().find(|&&k| k >= body_sizes[b]) {
