@@ -170,3 +170,39 @@ fn contact_begins_when_the_exact_surfaces_meet() {
     );
     assert!((onset - t_close).abs() < 0.1e-6, "{onset} vs {t_close}");
 }
+
+/// The maximum of the stress along the driven flank at 10 us (summary.json `profiles`) lies at the first contact
+/// point, wherever that is put: at the pitch point and at roll angles of 12 and 28 deg (contact radii 86.3 and
+/// 82.4 mm on the driven gear), within 0.25 module (240 rpm, dx = 0.2 mm; at 0.4 mm the contact stress is too
+/// smeared and the root's bending stress dominates the flank line: -0.95 module at the pitch point).
+#[test]
+fn flank_maximum_follows_the_contact_point() {
+    let module = 4e-3;
+    for contact in ["\"pitch\"", "12.0", "28.0"] {
+        let o: Vec<String> = vec![
+            "solver.scheme=\"recommended\"".to_string(),
+            "discretization.spacing=0.2e-3".to_string(),
+            "gear_pair.driver.speed_rpm=240".to_string(),
+            format!("gear_pair.contact={contact}"),
+            "solver.end_time=10e-6".to_string(),
+            "output.profile_times=[10e-6]".to_string(),
+            "output.snapshot_interval=1.0".to_string(),
+        ];
+        let case = Case::from_toml("", "follow", &o).unwrap();
+        let dir = temp_dir(&format!("follow-{}", contact.trim_matches('"')));
+        let r = run_case(&case, &RunOptions::new(&dir)).unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+        let at = r.summary["gear_pair"]["contact_radius_driven_m"]
+            .as_f64()
+            .unwrap();
+        let max = r.summary["profiles"][0]["max_radius_m"].as_f64().unwrap();
+        println!(
+            "contact {contact}: first contact at r = {:.3} mm on the driven gear, flank maximum at {:.3} mm ({:+.3} \
+             module)",
+            at * 1e3,
+            max * 1e3,
+            (max - at) / module
+        );
+        assert!((max - at).abs() < 0.25 * module, "{contact}: {max} vs {at}");
+    }
+}
