@@ -213,11 +213,48 @@ fn injected_nan_fails_with_exit_3_and_keeps_the_last_good_state() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// With the surface contact: a particle of the left block at the middle of the interface (particle 439: column
+/// 39 of 40, row 10 of 20) pushed 1.2 dx into the right block in one step carries its surface point through the
+/// right block's surface; the run fails (exit 3) and says where.
+#[test]
+fn a_surface_pushed_through_another_stops_the_run() {
+    let dir = temp_dir("passed-through");
+    let case = blocks(&SMALL);
+    assert_eq!(case.solver.contact.name(), "surface");
+    let control = RunControl {
+        fault: Some(Fault::Displace {
+            step: 12,
+            particle: 439,
+            by: [0.6e-3, 0.0, 0.0],
+        }),
+        ..RunControl::default()
+    };
+    let err = run_case_with(&case, &RunOptions::new(&dir), &control).unwrap_err();
+    assert_eq!(err.exit_code(), 3, "{err}");
+    let msg = err.to_string();
+    // Found by the step (a surface point passed through) or by the next history row's check (a surface deeper
+    // than dx/2 inside another), whichever comes first.
+    assert!(
+        msg.contains("through another body's surface") || msg.contains("penetrates another body"),
+        "{msg}"
+    );
+    let s = summary(&dir);
+    assert_eq!(s["failure"]["kind"], "interpenetration");
+    assert!(
+        s["failure"]["step"].as_u64().unwrap() <= 13,
+        "{}",
+        s["failure"]
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn interpenetrating_bodies_stop_the_run() {
     let dir = temp_dir("interpenetration");
     let mut o = SMALL.to_vec();
     o.push("output.history_interval=1e-8");
+    // The particle-pair penalty contact, whose check is the particle distance (the surface contact's is below).
+    o.push("solver.contact=\"penalty\"");
     let case = blocks(&o);
     // Particle 39 is the left block's particle at the interface, x = -dx/2; 0.6 dx puts it 0.4 dx from the
     // right block's first particle.

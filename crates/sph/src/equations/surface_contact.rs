@@ -515,19 +515,18 @@ impl<const D: usize> SurfaceContact<D> {
         if n.dot(&(self.normal[a] + self.normal[b])) < 0.0 {
             n = -n;
         }
-        if self.normal[v].dot(&n) >= 0.0 {
-            return none;
-        }
         let c = self.position[a] + (self.position[b] - self.position[a]) * at.eta;
         let gap = (y - c).dot(&n);
-        if gap >= 0.0 {
-            return none;
-        }
-        if -gap > MAX_PENETRATION * length {
+        // Deeper than the contact's reach, straight inside a segment: passed through, whatever the vertex's own
+        // normal says (a distorted neighbourhood can turn it).
+        if -gap > MAX_PENETRATION * length && at.eta > 0.0 && at.eta < 1.0 {
             return PassResult {
                 passed_through: -gap,
                 ..none
             };
+        }
+        if self.normal[v].dot(&n) >= 0.0 || gap >= 0.0 || -gap > MAX_PENETRATION * length {
+            return none;
         }
         let w_rel =
             self.velocity[v] - ((1.0 - at.eta) * self.velocity[a] + at.eta * self.velocity[b]);
@@ -590,7 +589,8 @@ impl<const D: usize> SurfaceContact<D> {
         }
         let eps = settings.penalty(spacing);
         let dashpot = settings.dashpot(spacing);
-        let radius = 1.5 * self.longest;
+        // Far enough to find the segment of a vertex that passed through it (up to 2.5 segments deep).
+        let radius = 3.0 * self.longest;
         let grid = CellGrid::new(&self.position, radius);
         let results: Vec<_> = (0..n)
             .into_par_iter()
