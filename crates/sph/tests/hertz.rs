@@ -8,7 +8,10 @@
 //!
 //! A resolution study, run with `cargo test --release -p sph --test hertz -- --ignored --nocapture`.
 
-use sph::{BodySetup, CubicSpline, ElasticMaterial, Solver, SolverSettings, Vector};
+mod common;
+
+use common::cylinder_cap;
+use sph::{CubicSpline, ElasticMaterial, Solver, SolverSettings};
 
 const RHO_1: f64 = 14.365e-3;
 const RHO_2: f64 = 28.730e-3;
@@ -17,41 +20,6 @@ const DEPTH: f64 = 0.3e-3;
 /// Speed of each cap towards the other, m/s.
 const IMPACT_SPEED: f64 = 4.0;
 
-/// A cap of a cylinder of radius `radius` touching the plane y = 0 from below (`side = -1`) or above (`+1`),
-/// sampled in layers that follow the surface: rings at r_k = radius - (k + 1/2) dx with particles dx apart along
-/// each ring, so the outermost layer lies dx/2 inside the exact surface everywhere. (A square lattice cannot
-/// resolve a line contact: its top row is a flat step 2 sqrt(radius dx) wide, far wider than the Hertz contact.)
-fn cap(name: &str, radius: f64, side: f64, dx: f64, v: f64) -> BodySetup<2> {
-    let centre_y = side * radius;
-    let rows = (DEPTH / dx) as usize;
-    let mut positions = Vec::new();
-    let mut surface = Vec::new();
-    for k in 0..rows {
-        let r = radius - (k as f64 + 0.5) * dx;
-        let dphi = dx / r;
-        let n = (HALF_WIDTH / (r * dphi)) as i64;
-        for i in -n..=n {
-            let phi = i as f64 * dphi;
-            positions.push(Vector::<2>::new(
-                r * phi.sin(),
-                centre_y - side * r * phi.cos(),
-            ));
-            surface.push(k == 0 || k + 1 == rows || i.abs() == n);
-        }
-    }
-    let count = positions.len();
-    BodySetup {
-        name: name.into(),
-        material: ElasticMaterial::STEEL,
-        positions,
-        particle_volume: dx * dx,
-        velocities: vec![Vector::<2>::new(0.0, -side * v); count],
-        fixed: Vec::new(),
-        surface,
-        contact_surface: Vec::new(),
-    }
-}
-
 fn study(dx: f64) -> (f64, usize, f64) {
     let m = ElasticMaterial::STEEL;
     let e_star = m.youngs_modulus / (2.0 * (1.0 - m.poisson_ratio * m.poisson_ratio));
@@ -59,8 +27,8 @@ fn study(dx: f64) -> (f64, usize, f64) {
     let mut solver = Solver::<CubicSpline, 2>::new(
         SolverSettings::paper(dx),
         vec![
-            cap("pinion", RHO_1, -1.0, dx, IMPACT_SPEED),
-            cap("wheel", RHO_2, 1.0, dx, IMPACT_SPEED),
+            cylinder_cap("pinion", RHO_1, -1.0, dx, IMPACT_SPEED, HALF_WIDTH, DEPTH),
+            cylinder_cap("wheel", RHO_2, 1.0, dx, IMPACT_SPEED, HALF_WIDTH, DEPTH),
         ],
     )
     .unwrap();

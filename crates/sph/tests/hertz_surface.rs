@@ -7,9 +7,12 @@
 //!
 //! The resolution study: `cargo test --release -p sph --test hertz_surface -- --ignored --nocapture`.
 
-use sph::equations::surface_contact::{SurfaceChain, SurfaceContactSettings};
+mod common;
+
+use common::cylinder_cap;
+use sph::equations::surface_contact::SurfaceContactSettings;
 use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
-use sph::{BodySetup, CubicSpline, ElasticMaterial, SolverSettings, Vector};
+use sph::{CubicSpline, ElasticMaterial, SolverSettings};
 
 const RHO_1: f64 = 14.365e-3;
 const RHO_2: f64 = 28.730e-3;
@@ -17,49 +20,6 @@ const RHO_2: f64 = 28.730e-3;
 const HALF_WIDTH: f64 = 1.2e-3;
 /// Depth of each cap, m.
 const DEPTH: f64 = 1.2e-3;
-
-/// A cap of a cylinder of radius `radius` touching y = 0 from below (`side = -1`) or above (`+1`), in rings
-/// r_k = radius - (k + 1/2) dx with particles dx apart along each; its contact surface is the cylinder, one vertex
-/// beside each particle of the outer ring.
-fn cap(name: &str, radius: f64, side: f64, dx: f64, v: f64) -> BodySetup<2> {
-    let centre = Vector::<2>::new(0.0, side * radius);
-    let rows = (DEPTH / dx) as usize;
-    let mut positions = Vec::new();
-    let mut surface = Vec::new();
-    let mut chain = SurfaceChain {
-        particles: Vec::new(),
-        offsets: Vec::new(),
-        normals: Vec::new(),
-        closed: false,
-    };
-    for k in 0..rows {
-        let r = radius - (k as f64 + 0.5) * dx;
-        let dphi = dx / r;
-        let n = (HALF_WIDTH / (r * dphi)) as i64;
-        for i in -n..=n {
-            let phi = i as f64 * dphi;
-            let u = Vector::<2>::new(phi.sin(), -side * phi.cos());
-            if k == 0 {
-                chain.particles.push(positions.len());
-                chain.offsets.push(u * (0.5 * dx));
-                chain.normals.push(u);
-            }
-            positions.push(centre + u * r);
-            surface.push(k == 0 || k + 1 == rows || i.abs() == n);
-        }
-    }
-    let count = positions.len();
-    BodySetup {
-        name: name.into(),
-        material: ElasticMaterial::STEEL,
-        positions,
-        particle_volume: dx * dx,
-        velocities: vec![Vector::<2>::new(0.0, -side * v); count],
-        fixed: Vec::new(),
-        surface,
-        contact_surface: vec![chain],
-    }
-}
 
 struct HertzRun {
     /// Mean and largest deviation of p_max / p0 over the instants with b >= 8 dx.
@@ -84,8 +44,8 @@ fn study(dx: f64, speed: f64, end: f64, print_curve: bool) -> HertzRun {
     let mut solver = TotalLagrangianSolver::<CubicSpline, 2>::new(
         SolverSettings::paper(dx),
         vec![
-            cap("pinion", RHO_1, -1.0, dx, speed),
-            cap("wheel", RHO_2, 1.0, dx, speed),
+            cylinder_cap("pinion", RHO_1, -1.0, dx, speed, HALF_WIDTH, DEPTH),
+            cylinder_cap("wheel", RHO_2, 1.0, dx, speed, HALF_WIDTH, DEPTH),
         ],
         tl,
     )

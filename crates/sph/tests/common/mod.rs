@@ -135,6 +135,60 @@ pub fn disc_with_surface(
     }
 }
 
+/// A cap of a steel cylinder of radius `radius` touching the plane y = 0 from below (`side = -1`) or above
+/// (`+1`), `half_width` wide on either side and `depth` deep, moving towards the plane at `v`: rings
+/// r_k = radius - (k + 1/2) dx with particles dx apart along each, so the outermost layer lies dx/2 inside the
+/// exact surface everywhere (a square lattice cannot resolve a line contact: its top row is a flat step
+/// 2 sqrt(radius dx) wide, far wider than the Hertz contact). Its contact surface is the cylinder, one vertex
+/// beside each particle of the outer ring; the surface flags mark the outer and inner rings and the sides.
+pub fn cylinder_cap(
+    name: &str,
+    radius: f64,
+    side: f64,
+    dx: f64,
+    v: f64,
+    half_width: f64,
+    depth: f64,
+) -> BodySetup<2> {
+    let centre = Vector::<2>::new(0.0, side * radius);
+    let rows = (depth / dx) as usize;
+    let mut positions = Vec::new();
+    let mut surface = Vec::new();
+    let mut chain = SurfaceChain {
+        particles: Vec::new(),
+        offsets: Vec::new(),
+        normals: Vec::new(),
+        closed: false,
+    };
+    for k in 0..rows {
+        let r = radius - (k as f64 + 0.5) * dx;
+        let dphi = dx / r;
+        let n = (half_width / (r * dphi)) as i64;
+        for i in -n..=n {
+            let phi = i as f64 * dphi;
+            let u = Vector::<2>::new(phi.sin(), -side * phi.cos());
+            if k == 0 {
+                chain.particles.push(positions.len());
+                chain.offsets.push(u * (0.5 * dx));
+                chain.normals.push(u);
+            }
+            positions.push(centre + u * r);
+            surface.push(k == 0 || k + 1 == rows || i.abs() == n);
+        }
+    }
+    let count = positions.len();
+    BodySetup {
+        name: name.into(),
+        material: ElasticMaterial::STEEL,
+        positions,
+        particle_volume: dx * dx,
+        velocities: vec![Vector::<2>::new(0.0, -side * v); count],
+        fixed: Vec::new(),
+        surface,
+        contact_surface: vec![chain],
+    }
+}
+
 /// A box of nx x ny x nz particles of spacing dx.
 pub fn block3(
     name: &str,
