@@ -10,7 +10,7 @@ use sph::equations::artificial_stress::ArtificialStress;
 use sph::equations::penalty::PenaltySettings;
 use sph::equations::surface_contact::{SurfaceChain, SurfaceContactSettings};
 use sph::equations::viscosity::ArtificialViscosity;
-use sph::total_lagrangian::TlSettings;
+use sph::total_lagrangian::{TlContact, TlSettings};
 use sph::{BodySetup, ElasticMaterial, SolverSettings, Vector};
 
 /// The gear pair of a model: geometry, placement and the driven flank line for the tooth-profile stress.
@@ -129,9 +129,10 @@ pub fn surface_contact_settings(case: &Case) -> SurfaceContactSettings {
 pub fn total_lagrangian_settings(case: &Case) -> Option<TlSettings> {
     (case.solver.formulation == Formulation::TotalLagrangian).then(|| TlSettings {
         hourglass: case.solver.hourglass,
-        contact: penalty_settings(case),
-        surface: (case.solver.contact == ContactModel::Surface)
-            .then(|| surface_contact_settings(case)),
+        contact: match case.solver.contact {
+            ContactModel::Surface => TlContact::Surface(surface_contact_settings(case)),
+            _ => TlContact::Penalty(penalty_settings(case)),
+        },
     })
 }
 

@@ -11,7 +11,7 @@ mod common;
 
 use common::cylinder_cap;
 use sph::equations::surface_contact::SurfaceContactSettings;
-use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
+use sph::total_lagrangian::{TlContact, TlSettings, TotalLagrangianSolver};
 use sph::{CubicSpline, ElasticMaterial, SolverSettings};
 
 const RHO_1: f64 = 14.365e-3;
@@ -35,7 +35,7 @@ fn study(dx: f64, speed: f64, end: f64, print_curve: bool) -> HertzRun {
     let r = 1.0 / (1.0 / RHO_1 + 1.0 / RHO_2);
     let tl = TlSettings {
         // Hertz is elastic: the contact dashpot (a pressure proportional to the closing rate) is off.
-        surface: Some(SurfaceContactSettings {
+        contact: TlContact::Surface(SurfaceContactSettings {
             damping: 0.0,
             ..SurfaceContactSettings::default()
         }),

@@ -10,7 +10,7 @@ mod common;
 use common::{block_with_surface, disc_with_surface, with_threads};
 use sph::diagnostics::body_stats;
 use sph::equations::surface_contact::SurfaceContactSettings;
-use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
+use sph::total_lagrangian::{TlContact, TlSettings, TotalLagrangianSolver};
 use sph::{CubicSpline, ElasticMaterial, SolverSettings, StressState};
 
 type Tl = TotalLagrangianSolver<CubicSpline, 2>;
@@ -19,7 +19,7 @@ const DX: f64 = 0.2e-3;
 
 fn surface_settings(damping: f64, friction: f64) -> TlSettings {
     TlSettings {
-        surface: Some(SurfaceContactSettings {
+        contact: TlContact::Surface(SurfaceContactSettings {
             damping,
             friction,
             ..SurfaceContactSettings::default()

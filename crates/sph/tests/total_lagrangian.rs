@@ -6,9 +6,10 @@ mod common;
 
 use common::{block, with_threads};
 use sph::diagnostics::body_stats;
+use sph::equations::penalty::PenaltySettings;
 use sph::interpolate::interpolate;
 use sph::total_lagrangian::deformation::st_venant_kirchhoff;
-use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
+use sph::total_lagrangian::{TlContact, TlSettings, TotalLagrangianSolver};
 use sph::{CubicSpline, ElasticMaterial, Matrix, SolverSettings, StressState, Vector};
 
 type Tl = TotalLagrangianSolver<CubicSpline, 2>;
@@ -360,11 +361,13 @@ fn equal_block_impact_through_penalty_contact() {
         100.0 * rec.energy_deviation
     );
     assert!((rec.traction / expected - 1.0).abs() < 0.05);
-    let mut conservative = TlSettings {
+    let conservative = TlSettings {
         hourglass: 0.0,
-        ..TlSettings::default()
+        contact: TlContact::Penalty(PenaltySettings {
+            damping: 0.0,
+            ..PenaltySettings::default()
+        }),
     };
-    conservative.contact.damping = 0.0;
     let rec = run_impact(plain, conservative, 2.2 * t_return, t_return);
     println!(
         "viscosity, hourglass control and contact damping off: traction error {:.2}%, rebound {:?}, largest \

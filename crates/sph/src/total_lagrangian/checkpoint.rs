@@ -19,7 +19,7 @@
 //! corrected PK1 stresses, internal and contact accelerations and list positions, the scalars, and an FNV-1a 64
 //! checksum of everything before it.
 
-use super::{TlSettings, TotalLagrangianSolver};
+use super::{TlContact, TlSettings, TotalLagrangianSolver};
 use crate::checkpoint::{
     check_kernel, check_particles, read_head, read_particles, read_settings, same_bits, write_head,
     write_particles, write_settings, ByteReader, ByteWriter, CheckpointError,
@@ -177,8 +177,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         self.internal = ck.internal;
         self.contact = ck.contact;
         self.list_positions = ck.list_positions;
-        if self.has_pair_contact() {
-            let radius = self.tl.contact.contact_distance(self.settings.spacing) + self.skin();
+        if let Some(radius) = self.pair_contact_radius() {
             self.contact_list = NeighbourList::build(&self.list_positions, radius);
         }
         self.time = ck.time;
@@ -199,20 +198,25 @@ impl<const D: usize> TlCheckpoint<D> {
         write_head(&mut w, TL_MAGIC, TL_FORMAT_VERSION, D, &self.kernel);
         write_settings(&mut w, &self.settings);
         w.f64(self.tl.hourglass);
-        let c = &self.tl.contact;
-        for x in [c.stiffness_scale, c.damping, c.distance, c.modulus] {
-            w.f64(x);
-        }
-        w.u64(u64::from(self.tl.surface.is_some()));
-        let s = self.tl.surface.unwrap_or_default();
-        for x in [
-            s.stiffness_scale,
-            s.damping,
-            s.friction,
-            s.modulus,
-            s.density,
-        ] {
-            w.f64(x);
+        match &self.tl.contact {
+            TlContact::Penalty(c) => {
+                w.u64(0);
+                for x in [c.stiffness_scale, c.damping, c.distance, c.modulus] {
+                    w.f64(x);
+                }
+            }
+            TlContact::Surface(s) => {
+                w.u64(1);
+                for x in [
+                    s.stiffness_scale,
+                    s.damping,
+                    s.friction,
+                    s.modulus,
+                    s.density,
+                ] {
+                    w.f64(x);
+                }
+            }
         }
         write_particles(&mut w, &self.particles);
         w.vectors(&self.reference);
@@ -246,29 +250,27 @@ impl<const D: usize> TlCheckpoint<D> {
         )?;
         let settings = read_settings(&mut r)?;
         let hourglass = r.f64()?;
-        let contact = PenaltySettings {
-            stiffness_scale: r.f64()?,
-            damping: r.f64()?,
-            distance: r.f64()?,
-            modulus: r.f64()?,
-        };
-        let has_surface = r.u64()? != 0;
-        let surface_settings = SurfaceContactSettings {
-            stiffness_scale: r.f64()?,
-            damping: r.f64()?,
-            friction: r.f64()?,
-            modulus: r.f64()?,
-            density: r.f64()?,
+        let contact = match r.u64()? {
+            0 => TlContact::Penalty(PenaltySettings {
+                stiffness_scale: r.f64()?,
+                damping: r.f64()?,
+                distance: r.f64()?,
+                modulus: r.f64()?,
+            }),
+            1 => TlContact::Surface(SurfaceContactSettings {
+                stiffness_scale: r.f64()?,
+                damping: r.f64()?,
+                friction: r.f64()?,
+                modulus: r.f64()?,
+                density: r.f64()?,
+            }),
+            other => return Err(corrupt(format!("contact kind {other}"))),
         };
         let particles = read_particles(&mut r)?;
         let ck = TlCheckpoint {
             kernel,
             settings,
-            tl: TlSettings {
-                hourglass,
-                contact,
-                surface: has_surface.then_some(surface_settings),
-            },
+            tl: TlSettings { hourglass, contact },
             particles,
             reference: r.vectors()?,
             volume0: r.f64s()?,

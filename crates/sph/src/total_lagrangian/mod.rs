@@ -52,25 +52,30 @@ use std::marker::PhantomData;
 /// energy stays conserved.
 pub const DEFAULT_HOURGLASS: Real = 1.0;
 
+/// The contact between bodies of the total-Lagrangian solver.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TlContact {
+    /// Penalty springs between particles of different bodies ([`crate::equations::penalty`]).
+    Penalty(PenaltySettings),
+    /// Surface-to-surface contact ([`crate::equations::surface_contact`]); every body of a multi-body model must
+    /// have a contact surface ([`BodySetup::contact_surface`]).
+    Surface(SurfaceContactSettings),
+}
+
 /// Settings of the total-Lagrangian formulation besides [`SolverSettings`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TlSettings {
     /// Hourglass coefficient alpha of [`hourglass`] (0: off). Default [`DEFAULT_HOURGLASS`].
     pub hourglass: Real,
-    /// Particle-pair penalty contact between bodies (used when `surface` is `None`).
-    pub contact: PenaltySettings,
-    /// Surface-to-surface contact ([`crate::equations::surface_contact`]) instead of the particle-pair penalty
-    /// contact; every body of a multi-body model must then have a contact surface
-    /// ([`BodySetup::contact_surface`]).
-    pub surface: Option<SurfaceContactSettings>,
+    /// Contact between bodies. Default: the particle-pair penalty contact with its defaults.
+    pub contact: TlContact,
 }
 
 impl Default for TlSettings {
     fn default() -> Self {
         TlSettings {
             hourglass: DEFAULT_HOURGLASS,
-            contact: PenaltySettings::default(),
-            surface: None,
+            contact: TlContact::Penalty(PenaltySettings::default()),
         }
     }
 }
@@ -138,26 +143,18 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         let pairs = ReferencePairs::build::<K>(&reference, &particles.body, &volume0, radii.h);
         let correction = reference_corrections(&reference, &volume0, &pairs);
         let gradient_sum = corrected_gradient_sums(&volume0, &pairs, &correction);
-        let contact = tl.contact.with_modulus_of(
-            bodies
-                .iter()
-                .map(|b| b.material.density * b.sound_speed * b.sound_speed),
-        );
-        let surface = tl.surface.map(|s| {
-            s.with_bodies(bodies.iter().map(|b| {
-                (
-                    b.material.density * b.sound_speed * b.sound_speed,
-                    b.material.density,
-                )
-            }))
-        });
-        let tl = TlSettings {
-            contact,
-            surface,
-            ..tl
+        let modulus = |b: &BodyInfo| b.material.density * b.sound_speed * b.sound_speed;
+        let contact = match tl.contact {
+            TlContact::Penalty(p) => {
+                TlContact::Penalty(p.with_modulus_of(bodies.iter().map(modulus)))
+            }
+            TlContact::Surface(s) => TlContact::Surface(
+                s.with_bodies(bodies.iter().map(|b| (modulus(b), b.material.density))),
+            ),
         };
-        let surfaces = match surface {
-            Some(_) if bodies.len() > 1 => {
+        let tl = TlSettings { contact, ..tl };
+        let surfaces = match contact {
+            TlContact::Surface(_) if bodies.len() > 1 => {
                 let chains = mapped_chains(&chains, &body_sizes, &particles, &bodies)?;
                 // The weights of F_p d on the displacements (see the surface contact's module documentation).
                 let carriers = |p: usize, d: &Vector<D>| {
@@ -175,12 +172,12 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             }
             _ => SurfaceContact::default(),
         };
-        let contact_dt = match surface {
+        let contact_dt = match contact {
             _ if bodies.len() < 2 => Real::INFINITY,
-            Some(s) => {
+            TlContact::Surface(s) => {
                 surfaces.stable_time_step(&s, settings.spacing, &particles.mass, settings.cfl)
             }
-            None => {
+            TlContact::Penalty(contact) => {
                 let min_mass = particles
                     .mass
                     .iter()
@@ -322,11 +319,21 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
     /// The particle-pair penalty contact is on (more than one body, no surface contact): it needs the contact
     /// list.
     fn has_pair_contact(&self) -> bool {
-        self.has_contact() && self.tl.surface.is_none()
+        self.has_contact() && matches!(self.tl.contact, TlContact::Penalty(_))
     }
 
     fn skin(&self) -> Real {
         self.settings.neighbour_skin * self.settings.spacing
+    }
+
+    /// The search radius of the particle-pair penalty contact's list (contact distance + skin), if it is on.
+    fn pair_contact_radius(&self) -> Option<Real> {
+        match self.tl.contact {
+            TlContact::Penalty(pc) if self.has_contact() => {
+                Some(pc.contact_distance(self.settings.spacing) + self.skin())
+            }
+            _ => None,
+        }
     }
 
     fn needs_rebuild(&self) -> bool {
@@ -340,10 +347,10 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
 
     /// The contact search: every pair closer than the contact distance plus the skin, at the current positions.
     fn rebuild_contact_list(&mut self) {
-        if !self.has_pair_contact() {
-            return;
-        }
-        let radius = self.tl.contact.contact_distance(self.settings.spacing) + self.skin();
+        let radius = match self.pair_contact_radius() {
+            Some(r) => r,
+            None => return,
+        };
         self.contact_list = NeighbourList::build(&self.particles.position, radius);
         self.list_positions = self.particles.position.clone();
         self.rebuilds += 1;
@@ -412,7 +419,10 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         };
         internal_accelerations::<K, D>(&inputs, &self.pairs, &settings, &mut self.internal);
         self.hourglass_moments = moments;
-        if let (Some(surface), true) = (self.tl.surface, self.has_contact()) {
+        if !self.has_contact() {
+            return;
+        }
+        if let TlContact::Surface(surface) = self.tl.contact {
             let p = &self.particles;
             self.surfaces.update_geometry(
                 &p.position,
@@ -428,12 +438,12 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
                 dt,
                 &mut self.contact,
             );
-        } else if self.has_contact() {
+        } else if let TlContact::Penalty(pc) = self.tl.contact {
             let mut contact = std::mem::take(&mut self.contact);
             penalty_accelerations::<K, D>(
                 &self.fields(),
                 &self.contact_list,
-                &self.tl.contact,
+                &pc,
                 self.settings.spacing,
                 &mut contact,
             );
@@ -539,13 +549,16 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         if !self.has_contact() {
             return 0.0;
         }
-        if let Some(surface) = &self.tl.surface {
-            return self.surfaces.energy(surface, self.settings.spacing);
-        }
+        let pc = match &self.tl.contact {
+            TlContact::Surface(surface) => {
+                return self.surfaces.energy(surface, self.settings.spacing)
+            }
+            TlContact::Penalty(pc) => pc,
+        };
         penalty_contact_energy(
             &self.fields(),
             &self.contact_list,
-            &self.tl.contact,
+            pc,
             self.settings.spacing,
         )
     }
@@ -558,7 +571,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
     /// Largest normal contact pressure of the last evaluation, Pa: of the surface contact, or for the
     /// particle-pair contact the largest normal contact force per particle over dx^(D-1).
     pub fn max_contact_pressure(&self) -> Real {
-        if self.tl.surface.is_some() {
+        if matches!(self.tl.contact, TlContact::Surface(_)) {
             return self.surfaces.max_pressure();
         }
         let area = self.settings.spacing.powi(D as i32 - 1);
@@ -647,7 +660,7 @@ impl<K: Kernel, const D: usize> Simulation<D> for TotalLagrangianSolver<K, D> {
         TotalLagrangianSolver::nominal_dt(self)
     }
     fn in_contact(&self) -> Vec<bool> {
-        if self.tl.surface.is_some() {
+        if matches!(self.tl.contact, TlContact::Surface(_)) {
             // The particles beside the contact, not every carrier of their surface points.
             return self.surfaces.particles_in_contact(self.particles.len());
         }
@@ -663,7 +676,7 @@ impl<K: Kernel, const D: usize> Simulation<D> for TotalLagrangianSolver<K, D> {
         TotalLagrangianSolver::max_contact_pressure(self)
     }
     fn surface_penetration(&self) -> Option<(Real, usize)> {
-        self.tl.surface.map(|_| {
+        matches!(self.tl.contact, TlContact::Surface(_)).then(|| {
             let (depth, particle) = self.surfaces.deepest_penetration();
             (depth, particle as usize)
         })
@@ -736,33 +749,32 @@ fn mapped_chains<const D: usize>(
 }
 
 fn check_tl_settings(tl: &TlSettings) -> Result<(), SphError> {
-    if let Some(s) = &tl.surface {
-        if !s.is_valid() {
-            return Err(SphError::InvalidSetup(format!(
-                "surface contact: stiffness scale {}, damping {}, friction {}, modulus {} Pa and density {} \
-                 kg/m^3 must be finite and non-negative",
-                s.stiffness_scale, s.damping, s.friction, s.modulus, s.density
-            )));
-        }
+    let finite_non_negative = |v: Real| v.is_finite() && v >= 0.0;
+    if !finite_non_negative(tl.hourglass) {
+        return Err(SphError::InvalidSetup(format!(
+            "total-Lagrangian settings: hourglass {} must be finite and non-negative",
+            tl.hourglass
+        )));
     }
-    let c = &tl.contact;
-    let ok = tl.hourglass >= 0.0
-        && tl.hourglass.is_finite()
-        && c.stiffness_scale >= 0.0
-        && c.stiffness_scale.is_finite()
-        && c.damping >= 0.0
-        && c.damping.is_finite()
-        && c.distance > 0.0
-        && c.distance.is_finite()
-        && c.modulus >= 0.0
-        && c.modulus.is_finite();
-    if ok {
-        Ok(())
-    } else {
-        Err(SphError::InvalidSetup(format!(
-            "total-Lagrangian settings: hourglass {}, contact stiffness scale {}, damping {}, distance {} dx and \
-             modulus {} Pa must be finite and non-negative (the distance positive)",
-            tl.hourglass, c.stiffness_scale, c.damping, c.distance, c.modulus
-        )))
+    match &tl.contact {
+        TlContact::Surface(s) if !s.is_valid() => Err(SphError::InvalidSetup(format!(
+            "surface contact: stiffness scale {}, damping {}, friction {}, modulus {} Pa and density {} \
+             kg/m^3 must be finite and non-negative",
+            s.stiffness_scale, s.damping, s.friction, s.modulus, s.density
+        ))),
+        TlContact::Penalty(c)
+            if !([c.stiffness_scale, c.damping, c.modulus]
+                .into_iter()
+                .all(finite_non_negative)
+                && c.distance > 0.0
+                && c.distance.is_finite()) =>
+        {
+            Err(SphError::InvalidSetup(format!(
+                "penalty contact: stiffness scale {}, damping {}, distance {} dx and modulus {} Pa must be finite \
+                 and non-negative (the distance positive)",
+                c.stiffness_scale, c.damping, c.distance, c.modulus
+            )))
+        }
+        _ => Ok(()),
     }
 }

@@ -4,6 +4,26 @@
 use sph::equations::surface_contact::SurfaceChain;
 use sph::{BodySetup, ElasticMaterial, Vector};
 
+/// A steel body of `positions`, each particle of volume `volume` moving at `velocity`, nothing held.
+pub fn steel_body<const D: usize>(
+    name: &str,
+    positions: Vec<Vector<D>>,
+    volume: f64,
+    velocity: Vector<D>,
+) -> BodySetup<D> {
+    let n = positions.len();
+    BodySetup {
+        name: name.to_string(),
+        material: ElasticMaterial::STEEL,
+        positions,
+        particle_volume: volume,
+        velocities: vec![velocity; n],
+        fixed: Vec::new(),
+        surface: Vec::new(),
+        contact_surface: Vec::new(),
+    }
+}
+
 /// A rectangle of nx x ny particles of spacing dx whose lower-left particle centre is at `origin + dx/2`.
 pub fn block(
     name: &str,
@@ -22,17 +42,12 @@ pub fn block(
             ));
         }
     }
-    let n = positions.len();
-    BodySetup {
-        name: name.to_string(),
-        material: ElasticMaterial::STEEL,
+    steel_body(
+        name,
         positions,
-        particle_volume: dx * dx,
-        velocities: vec![Vector::<2>::new(velocity[0], velocity[1]); n],
-        fixed: Vec::new(),
-        surface: Vec::new(),
-        contact_surface: Vec::new(),
-    }
+        dx * dx,
+        Vector::<2>::new(velocity[0], velocity[1]),
+    )
 }
 
 /// [`block`] with its contact surface: a closed counter-clockwise chain through the boundary particles, each
@@ -122,17 +137,14 @@ pub fn disc_with_surface(
             }
         }
     }
-    let count = positions.len();
-    BodySetup {
-        name: name.to_string(),
-        material: ElasticMaterial::STEEL,
+    let mut b = steel_body(
+        name,
         positions,
-        particle_volume: dx * dx,
-        velocities: vec![Vector::<2>::new(velocity[0], velocity[1]); count],
-        fixed: Vec::new(),
-        surface: Vec::new(),
-        contact_surface: vec![chain],
-    }
+        dx * dx,
+        Vector::<2>::new(velocity[0], velocity[1]),
+    );
+    b.contact_surface = vec![chain];
+    b
 }
 
 /// A cap of a steel cylinder of radius `radius` touching the plane y = 0 from below (`side = -1`) or above
@@ -176,17 +188,10 @@ pub fn cylinder_cap(
             surface.push(k == 0 || k + 1 == rows || i.abs() == n);
         }
     }
-    let count = positions.len();
-    BodySetup {
-        name: name.into(),
-        material: ElasticMaterial::STEEL,
-        positions,
-        particle_volume: dx * dx,
-        velocities: vec![Vector::<2>::new(0.0, -side * v); count],
-        fixed: Vec::new(),
-        surface,
-        contact_surface: vec![chain],
-    }
+    let mut b = steel_body(name, positions, dx * dx, Vector::<2>::new(0.0, -side * v));
+    b.surface = surface;
+    b.contact_surface = vec![chain];
+    b
 }
 
 /// A box of nx x ny x nz particles of spacing dx.
@@ -209,17 +214,12 @@ pub fn block3(
             }
         }
     }
-    let count = positions.len();
-    BodySetup {
-        name: name.to_string(),
-        material: ElasticMaterial::STEEL,
+    steel_body(
+        name,
         positions,
-        particle_volume: dx * dx * dx,
-        velocities: vec![Vector::<3>::new(velocity[0], velocity[1], velocity[2]); count],
-        fixed: Vec::new(),
-        surface: Vec::new(),
-        contact_surface: Vec::new(),
-    }
+        dx * dx * dx,
+        Vector::<3>::new(velocity[0], velocity[1], velocity[2]),
+    )
 }
 
 /// Runs `f` on a pool of exactly `threads` worker threads.
