@@ -9,6 +9,7 @@ pub mod cli;
 pub mod commands;
 pub mod error;
 pub mod figures;
+pub mod gear_stress;
 pub mod model;
 pub mod output;
 pub mod report;

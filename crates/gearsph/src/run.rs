@@ -3,6 +3,7 @@
 
 use crate::case::{Case, Dimension, Formulation, KernelChoice};
 use crate::checkpoint::{self as ckpt, Provenance, Segment};
+use crate::gear_stress::{contact_curvature, fillet_storage, root_stress, GEAR_NAMES};
 use crate::model::{self, GearModel, Model};
 use crate::output::{prepare_dir, write_atomic, Table};
 use crate::vtk::{write_pvd, write_vtu, Field, FieldData};
@@ -439,9 +440,6 @@ pub(crate) struct RunState<const D: usize> {
     pub(crate) provenance: Provenance,
 }
 
-/// Names of the gear bodies whose root stress the history records (empty without a gear pair).
-const GEAR_NAMES: [&str; 2] = ["driver", "driven"];
-
 fn history_columns(names: &[String], dim: usize, gears: bool) -> Vec<String> {
     let mut c: Vec<String> = [
         "time_s",
@@ -480,49 +478,6 @@ fn history_columns(names: &[String], dim: usize, gears: bool) -> Vec<String> {
         c.extend(GEAR_NAMES.iter().map(|g| format!("{g}.root_stress_pa")));
     }
     c
-}
-
-/// The solver's indices of each gear's fillet particles (empty without a gear pair).
-fn fillet_storage<const D: usize>(
-    solver: &impl Simulation<D>,
-    model: &Model<D>,
-) -> Vec<Vec<usize>> {
-    let Some(g) = &model.gear else {
-        return Vec::new();
-    };
-    let p = solver.particles();
-    let mut storage = vec![0usize; p.len()];
-    for (i, &o) in p.original_index.iter().enumerate() {
-        storage[o as usize] = i;
-    }
-    let mut first = 0;
-    g.fillets
-        .iter()
-        .zip(&model.bodies)
-        .map(|(fillet, body)| {
-            let v = fillet.iter().map(|&k| storage[first + k]).collect();
-            first += body.positions.len();
-            v
-        })
-        .collect()
-}
-
-/// Largest maximum principal stress among `particles` (sigma_zz included in plane strain), Pa.
-fn root_stress<const D: usize>(solver: &impl Simulation<D>, particles: &[usize]) -> f64 {
-    let p = solver.particles();
-    particles
-        .iter()
-        .map(|&i| {
-            let (values, _) = sph::math::symmetric_eigen(&p.stress[i]);
-            let top = values.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-            if D == 2 {
-                top.max(p.stress_zz[i])
-            } else {
-                top
-            }
-        })
-        .fold(f64::NEG_INFINITY, f64::max)
-        .max(0.0)
 }
 
 fn probe_columns(dim: usize) -> Vec<String> {
@@ -1139,21 +1094,6 @@ fn run_model<S: RunSolver<D>, const D: usize>(
     }
 }
 
-/// The radius of the first contact point on the driven gear and the reduced radius of curvature of the two
-/// involutes there, `rho_red = rho_1 rho_2 / (rho_1 + rho_2)` with `rho_i = sqrt(r_i^2 - r_bi^2)`, m.
-fn contact_curvature(g: &GearModel) -> (f64, f64) {
-    let c = g.placement.contact_point;
-    let radius = |centre: [f64; 2]| (c[0] - centre[0]).hypot(c[1] - centre[1]);
-    let (r1, r2) = (
-        radius(g.placement.driver.centre),
-        radius(g.placement.driven.centre),
-    );
-    let rho = |r: f64, rb: f64| (r * r - rb * rb).max(0.0).sqrt();
-    let rho1 = rho(r1, g.pair.driver().base_radius());
-    let rho2 = rho(r2, g.pair.driven().base_radius());
-    (r2, rho1 * rho2 / (rho1 + rho2))
-}
-
 /// The run's provenance as of now: wall time including this segment, the current segment's end time.
 fn provenance_now<const D: usize>(st: &RunState<D>, segment: &Instant) -> Provenance {
     let mut p = st.provenance.clone();
@@ -1315,7 +1255,37 @@ fn solver_failure(e: &SphError, good: (u64, f64), names: &[String]) -> Failure {
     }
 }
 
-/// The failure of bodies that interpenetrate: the closest pair of particles of different bodies.
+/// An interpenetration failure at `particle` (solver index): `message`, and the details every failure has plus
+/// `extra`.
+fn interpenetration_failure<const D: usize>(
+    solver: &impl Simulation<D>,
+    names: &[String],
+    particle: usize,
+    message: String,
+    extra: serde_json::Value,
+) -> Failure {
+    let p = solver.particles();
+    let b = p.body[particle] as usize;
+    let mut details = json!({
+        "kind": "interpenetration",
+        "message": message,
+        "step": solver.step_count(),
+        "time_s": solver.time(),
+        "particle": p.original_index[particle],
+        "body": b,
+        "body_name": names.get(b).cloned().unwrap_or_default(),
+        "position_m": pad3(&p.position[particle]),
+    });
+    if let (Some(d), Some(e)) = (details.as_object_mut(), extra.as_object()) {
+        d.extend(e.clone());
+    }
+    Failure {
+        details,
+        message,
+        recompute_to: None,
+    }
+}
+
 /// The failure of a surface that penetrated another body's by `depth` at the surface point of `particle`.
 fn surface_interpenetration<const D: usize>(
     solver: &impl Simulation<D>,
@@ -1340,23 +1310,16 @@ fn surface_interpenetration<const D: usize>(
         solver.step_count(),
         solver.time()
     );
-    Failure {
-        details: json!({
-            "kind": "interpenetration",
-            "message": message,
-            "step": solver.step_count(),
-            "time_s": solver.time(),
-            "particle": p.original_index[particle],
-            "body": b,
-            "body_name": name,
-            "position_m": x,
-            "penetration_m": depth,
-        }),
+    interpenetration_failure(
+        solver,
+        names,
+        particle,
         message,
-        recompute_to: None,
-    }
+        json!({ "penetration_m": depth }),
+    )
 }
 
+/// The failure of bodies that interpenetrate: the closest pair of particles of different bodies.
 fn interpenetration<const D: usize>(
     solver: &impl Simulation<D>,
     names: &[String],
@@ -1393,24 +1356,18 @@ fn interpenetration<const D: usize>(
         solver.step_count(),
         solver.time()
     );
-    Failure {
-        details: json!({
-            "kind": "interpenetration",
-            "message": message,
-            "step": solver.step_count(),
-            "time_s": solver.time(),
-            "particle": p.original_index[i],
-            "body": bi,
-            "body_name": name(bi),
-            "position_m": x,
+    interpenetration_failure(
+        solver,
+        names,
+        i,
+        message,
+        json!({
             "other_particle": p.original_index[j],
             "other_body": bj,
             "other_body_name": name(bj),
             "distance_m": d,
         }),
-        message,
-        recompute_to: None,
-    }
+    )
 }
 
 fn write_probes<const D: usize>(probes: &Table, model: &Model<D>, dir: &Path) -> AppResult<()> {
