@@ -364,9 +364,8 @@ impl Gear {
                 format!("at most {MAX_FITTED_LAYERS} surface-fitted layers"),
             ));
         }
-        let lattice = self.particles(teeth, rim_depth, hold_depth, dx, pose)?;
         if layers == 0 {
-            return Ok(lattice);
+            return self.particles(teeth, rim_depth, hold_depth, dx, pose);
         }
         let s_a = self.tip_thickness();
         let by_tip = ((s_a / dx - 1.0) / 2.0).floor().max(0.0) as usize;
@@ -385,13 +384,91 @@ impl Gear {
                 ),
             ));
         }
-        let h = dx / SAMPLES_PER_SPACING;
+        self.particles_layered(
+            teeth,
+            rim_depth,
+            hold_depth,
+            dx,
+            pose,
+            &vec![dx; layers],
+            pins,
+        )
+    }
+
+    /// Particles in graded layers that follow the outer outline of `teeth`: from `surface_spacing` at the outline,
+    /// growing layer by layer by a factor of at most `grading` up to the lattice spacing `dx`, then `layers` more
+    /// layers at `dx` ([`graded_layer_spacings`]), over the square lattice of [`Gear::particles`]; pinned and
+    /// placed as [`Gear::particles_fitted_pinned`], which this is with `surface_spacing = dx`.
+    ///
+    /// Layer k, of spacing s_k, lies at depth s_0 + ... + s_(k-1) + s_k / 2 below the outline, with particles
+    /// about s_k apart along it; each carries the area of its piece of the layer's band, s_k times its share of
+    /// the layer's length (the deepest layer's band reaches to where the lattice's begins), and its own spacing
+    /// ([`GearParticles::spacings`]). Where the tooth is thinner than the layers (at the tip), the deep layers stop
+    /// where the two flanks' layers meet. A particle closer than [`FITTED_MIN_DISTANCE`] times the smaller of the
+    /// two spacings to an earlier one is dropped.
+    ///
+    /// Refused: what [`Gear::particles`] refuses; a surface spacing that is not positive or above `dx`, a
+    /// grading outside (1, 2]; layers that reach within a spacing of the rim's inner boundary.
+    #[allow(clippy::too_many_arguments)]
+    pub fn particles_graded(
+        &self,
+        teeth: Teeth,
+        rim_depth: f64,
+        hold_depth: f64,
+        dx: f64,
+        pose: &Pose,
+        surface_spacing: f64,
+        grading: f64,
+        layers: usize,
+        pins: &[[f64; 2]],
+    ) -> Result<GearParticles, GearError> {
+        if surface_spacing == dx {
+            return self
+                .particles_fitted_pinned(teeth, rim_depth, hold_depth, dx, pose, layers, pins);
+        }
+        let spacings = graded_layer_spacings(surface_spacing, dx, grading, layers)?;
+        let depth: f64 = spacings.iter().sum();
+        if depth + dx > rim_depth {
+            return Err(GearError::parameter(
+                "surface_spacing",
+                mm(surface_spacing),
+                format!(
+                    "the graded layers reach {} deep and must leave a spacing ({}) of the rim ({}); use a finer \
+                     grading step, fewer layers or a deeper rim",
+                    mm(depth),
+                    mm(dx),
+                    mm(rim_depth)
+                ),
+            ));
+        }
+        self.particles_layered(teeth, rim_depth, hold_depth, dx, pose, &spacings, pins)
+    }
+
+    /// The layered model of [`Gear::particles_graded`] with the layers' spacings given, outermost first. Volumes
+    /// per layer band when the spacings differ from `dx`; dx^2 for every particle otherwise (the uniform fitted
+    /// model).
+    #[allow(clippy::too_many_arguments)]
+    fn particles_layered(
+        &self,
+        teeth: Teeth,
+        rim_depth: f64,
+        hold_depth: f64,
+        dx: f64,
+        pose: &Pose,
+        spacings: &[f64],
+        pins: &[[f64; 2]],
+    ) -> Result<GearParticles, GearError> {
+        let lattice = self.particles(teeth, rim_depth, hold_depth, dx, pose)?;
+        let graded = spacings.iter().any(|&s| s != dx);
+        let s_min = spacings.iter().cloned().fold(dx, f64::min);
+        let h = s_min / SAMPLES_PER_SPACING;
         let outline = self.dense_outline(teeth, h);
         let nodes: Vec<Node> = outline.pieces.iter().flatten().copied().collect();
         let samples: Vec<[f64; 2]> = nodes.iter().map(|c| c.p).collect();
         let grid = Grid::new(&samples, dx);
         let nearest = NearestNode::new(&nodes, dx);
         let to_gear = |q: [f64; 2]| rotate(sub(q, pose.centre), -pose.rotation);
+        let s_0 = spacings[0];
         // Pins in the gear frame, with their offsets onto layer 0.
         let pins: Vec<([f64; 2], Node)> = pins
             .iter()
@@ -399,29 +476,52 @@ impl Gear {
                 let g = to_gear(p);
                 let n = nodes[nearest.index(g)?].n;
                 Some((
-                    [g[0] - 0.5 * dx * n[0], g[1] - 0.5 * dx * n[1]],
+                    [g[0] - 0.5 * s_0 * n[0], g[1] - 0.5 * s_0 * n[1]],
                     Node { p: g, n },
                 ))
             })
             .collect();
 
-        // (layer, curve of the layer, whether it closes, point); curves numbered across layers.
-        let mut layer_points: Vec<(usize, usize, bool, [f64; 2])> = Vec::new();
+        // Depth of each layer's centre line; the uniform model keeps its exact (k + 1/2) dx.
+        let depths: Vec<f64> = if graded {
+            let mut above = 0.0;
+            spacings
+                .iter()
+                .map(|&s| {
+                    let d = above + 0.5 * s;
+                    above += s;
+                    d
+                })
+                .collect()
+        } else {
+            (0..spacings.len()).map(|k| (k as f64 + 0.5) * dx).collect()
+        };
+        let band_depth = if graded {
+            spacings.iter().sum::<f64>()
+        } else {
+            spacings.len() as f64 * dx
+        };
+        let gap = FITTED_LATTICE_OFFSET * dx;
+        let deepest = spacings.len() - 1;
+
+        // (layer, curve of the layer, whether it closes, point, volume); curves numbered across layers.
+        let mut layer_points: Vec<(usize, usize, bool, [f64; 2], f64)> = Vec::new();
         let mut curve_id = 0;
-        for k in 0..layers {
-            let d = (k as f64 + 0.5) * dx;
+        for (k, (&d, &s)) in depths.iter().zip(spacings).enumerate() {
             let points = outline.offset(d, h);
             let keep: Vec<bool> = points
                 .iter()
                 .map(|&q| outline.in_wedge(q) && !grid.any_closer(q, d * (1.0 - 1e-9)))
                 .collect();
-            let mut curves = join_runs(&points, &keep, outline.closed, dx);
+            let mut curves = join_runs(&points, &keep, outline.closed, s);
             if k == 0 {
-                pin_corners(&mut curves, &pins, dx);
+                pin_corners(&mut curves, &pins, s);
             }
+            let thickness = if k == deepest { s + gap } else { s };
             for curve in curves {
-                for q in place(&curve, dx) {
-                    layer_points.push((k, curve_id, curve.closed, q));
+                for (q, share) in place(&curve, s) {
+                    let volume = if graded { thickness * share } else { dx * dx };
+                    layer_points.push((k, curve_id, curve.closed, q, volume));
                 }
                 curve_id += 1;
             }
@@ -429,8 +529,8 @@ impl Gear {
 
         let r_f = self.root_radius();
         let r_hold = r_f - rim_depth + hold_depth;
-        let keep_from = (layers as f64 + FITTED_LATTICE_OFFSET) * dx;
-        let band = r_f - (layers as f64 + 2.0) * dx;
+        let keep_from = band_depth + gap;
+        let band = r_f - (band_depth + 2.0 * dx);
 
         let mut out = GearParticles {
             positions: Vec::with_capacity(lattice.positions.len() + layer_points.len()),
@@ -438,24 +538,11 @@ impl Gear {
             on_surface: Vec::new(),
             volume_per_particle: dx * dx,
             spacing: dx,
+            volumes: Vec::new(),
+            spacings: Vec::new(),
             surface_lines: Vec::new(),
         };
-        let cell = FITTED_MIN_DISTANCE * dx;
-        let mut taken: HashMap<(i64, i64), Vec<[f64; 2]>> = HashMap::new();
-        let mut admit = |q: [f64; 2]| -> bool {
-            let key = ((q[0] / cell).floor() as i64, (q[1] / cell).floor() as i64);
-            for ix in key.0 - 1..=key.0 + 1 {
-                for iy in key.1 - 1..=key.1 + 1 {
-                    if let Some(v) = taken.get(&(ix, iy)) {
-                        if v.iter().any(|&p| dist(p, q) < cell) {
-                            return false;
-                        }
-                    }
-                }
-            }
-            taken.entry(key).or_default().push(q);
-            true
-        };
+        let mut taken = Taken::new(FITTED_MIN_DISTANCE * s_min);
         let region = |radius: f64| {
             if radius > r_f {
                 Region::Tooth
@@ -466,12 +553,15 @@ impl Gear {
             }
         };
         let mut lines: Vec<(usize, SurfaceLine)> = Vec::new();
-        for &(k, curve, closed, q) in &layer_points {
-            if !admit(q) {
+        for &(k, curve, closed, q, volume) in &layer_points {
+            if !taken.admit(q, spacings[k]) {
                 continue;
             }
             if k == 0 {
-                let foot = match pins.iter().find(|(offset, _)| dist(*offset, q) < 1e-9 * dx) {
+                let foot = match pins
+                    .iter()
+                    .find(|(offset, _)| dist(*offset, q) < 1e-9 * s_0)
+                {
                     Some((_, pin)) => *pin,
                     None => nearest.foot(q),
                 };
@@ -494,7 +584,9 @@ impl Gear {
             out.positions.push(pose.apply(q));
             out.region.push(region(q[0].hypot(q[1])));
             out.on_surface
-                .push(k == 0 || outline.cut_distance(q) < 0.8 * dx);
+                .push(k == 0 || outline.cut_distance(q) < 0.8 * spacings[k]);
+            out.volumes.push(volume);
+            out.spacings.push(spacings[k]);
         }
         for (idx, &placed) in lattice.positions.iter().enumerate() {
             let q = to_gear(placed);
@@ -502,15 +594,95 @@ impl Gear {
             if radius >= r_f - keep_from && grid.any_closer(q, keep_from) {
                 continue;
             }
-            if radius >= band && !admit(q) {
+            if radius >= band && !taken.admit(q, dx) {
                 continue;
             }
             out.positions.push(placed);
             out.region.push(lattice.region[idx]);
             out.on_surface.push(lattice.on_surface[idx]);
+            out.volumes.push(dx * dx);
+            out.spacings.push(dx);
         }
         out.surface_lines = lines.into_iter().map(|(_, l)| l).collect();
         Ok(out)
+    }
+}
+
+/// The spacing of each surface-fitted layer of a graded model, outermost first: `surface` at the outline, then
+/// growing by one factor g <= `grading` per layer, the least number of layers that reaches `spacing`, and then
+/// `layers` layers at `spacing`. Refused: a surface spacing that is not positive and at most `spacing`, a grading
+/// outside (1, 2].
+pub fn graded_layer_spacings(
+    surface: f64,
+    spacing: f64,
+    grading: f64,
+    layers: usize,
+) -> Result<Vec<f64>, GearError> {
+    if !(surface > 0.0 && surface <= spacing) {
+        return Err(GearError::parameter(
+            "surface_spacing",
+            mm(surface),
+            format!(
+                "a positive spacing at most the lattice spacing {}",
+                mm(spacing)
+            ),
+        ));
+    }
+    if !(grading > 1.0 && grading <= 2.0) {
+        return Err(GearError::parameter(
+            "grading",
+            grading.to_string(),
+            "a ratio between neighbouring layer spacings in (1, 2]".to_string(),
+        ));
+    }
+    let ratio = spacing / surface;
+    let graded = if ratio > 1.0 {
+        ((ratio.ln() / grading.ln()) - 1e-9).ceil().max(1.0) as usize
+    } else {
+        0
+    };
+    let step = ratio.powf(1.0 / graded.max(1) as f64);
+    let mut out: Vec<f64> = (0..graded).map(|k| surface * step.powi(k as i32)).collect();
+    out.extend(std::iter::repeat_n(spacing, layers));
+    Ok(out)
+}
+
+/// The particles admitted so far, bucketed by cell, for the least-distance rule of the fitted models: a new
+/// particle of spacing s is refused when an earlier one of spacing s' lies closer than
+/// [`FITTED_MIN_DISTANCE`] min(s, s').
+struct Taken {
+    cell: f64,
+    buckets: HashMap<(i64, i64), Vec<([f64; 2], f64)>>,
+}
+
+impl Taken {
+    /// `cell`: [`FITTED_MIN_DISTANCE`] times the smallest spacing of the model.
+    fn new(cell: f64) -> Self {
+        Taken {
+            cell,
+            buckets: HashMap::new(),
+        }
+    }
+
+    fn admit(&mut self, q: [f64; 2], spacing: f64) -> bool {
+        let key = (
+            (q[0] / self.cell).floor() as i64,
+            (q[1] / self.cell).floor() as i64,
+        );
+        let reach = ((FITTED_MIN_DISTANCE * spacing / self.cell).ceil() as i64).max(1);
+        for ix in key.0 - reach..=key.0 + reach {
+            for iy in key.1 - reach..=key.1 + reach {
+                if let Some(v) = self.buckets.get(&(ix, iy)) {
+                    if v.iter()
+                        .any(|&(p, s)| dist(p, q) < FITTED_MIN_DISTANCE * s.min(spacing))
+                    {
+                        return false;
+                    }
+                }
+            }
+        }
+        self.buckets.entry(key).or_default().push((q, spacing));
+        true
     }
 }
 
@@ -775,7 +947,10 @@ fn join_runs(pts: &[[f64; 2]], keep: &[bool], closed: bool, dx: f64) -> Vec<Curv
 /// (round(length / dx) intervals, at least one), and at a free end the last particle half a spacing inside
 /// (round(length / dx - 1/2) particles besides the corner). Without corners: round(length / dx) particles, half a
 /// spacing inside the ends of an open curve.
-fn place(curve: &Curve, dx: f64) -> Vec<[f64; 2]> {
+///
+/// With each position its share of the curve's length: from the midpoint to its neighbour on one side to the
+/// midpoint on the other (to the curve's end at a free end), so that the shares add up to the length.
+fn place(curve: &Curve, dx: f64) -> Vec<([f64; 2], f64)> {
     let pts = &curve.pts;
     let n = pts.len();
     if n == 0 {
@@ -826,11 +1001,6 @@ fn place(curve: &Curve, dx: f64) -> Vec<[f64; 2]> {
                 between(w[0], w[1], &mut arcs);
             }
             between(last, corners[0] + total, &mut arcs);
-            for s in arcs.iter_mut() {
-                if *s >= total {
-                    *s -= total;
-                }
-            }
         } else {
             let (count, step) = free_end(corners[0]);
             arcs.extend((1..=count).rev().map(|i| corners[0] - i as f64 * step));
@@ -842,5 +1012,33 @@ fn place(curve: &Curve, dx: f64) -> Vec<[f64; 2]> {
             arcs.extend((1..=count).map(|i| last + i as f64 * step));
         }
     }
-    arcs.into_iter().map(at).collect()
+    let shares = arc_shares(&arcs, total, curve.closed);
+    arcs.into_iter()
+        .map(|s| at(if s >= total { s - total } else { s }))
+        .zip(shares)
+        .collect()
+}
+
+/// The length each of the rising arc-length positions `arcs` stands for on a curve of length `total`: between the
+/// midpoints to its neighbours, cyclically on a closed curve (where the positions may pass `total` once), to the
+/// ends on an open one.
+fn arc_shares(arcs: &[f64], total: f64, closed: bool) -> Vec<f64> {
+    let n = arcs.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    if n == 1 {
+        return vec![total];
+    }
+    let boundary = |i: usize| -> f64 {
+        // The boundary between positions i - 1 and i (i = 0..=n).
+        match (i, closed) {
+            (0, true) => 0.5 * (arcs[n - 1] - total + arcs[0]),
+            (0, false) => 0.0,
+            (i, true) if i == n => 0.5 * (arcs[n - 1] + arcs[0] + total),
+            (i, false) if i == n => total,
+            (i, _) => 0.5 * (arcs[i - 1] + arcs[i]),
+        }
+    };
+    (0..n).map(|i| boundary(i + 1) - boundary(i)).collect()
 }

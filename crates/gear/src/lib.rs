@@ -25,7 +25,9 @@ mod particles;
 pub mod polygon;
 
 pub use error::GearError;
-pub use fitted::{FITTED_LATTICE_OFFSET, FITTED_MIN_DISTANCE, MAX_FITTED_LAYERS};
+pub use fitted::{
+    graded_layer_spacings, FITTED_LATTICE_OFFSET, FITTED_MIN_DISTANCE, MAX_FITTED_LAYERS,
+};
 pub use flank::FlankPoint;
 pub use gear::{
     BasicRack, Flank, Gear, GearSpec, MAX_PRESSURE_ANGLE_DEG, MIN_PRESSURE_ANGLE_DEG, MIN_TEETH,

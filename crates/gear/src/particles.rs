@@ -47,6 +47,11 @@ pub struct GearParticles {
     pub volume_per_particle: f64,
     /// Lattice spacing dx, metres.
     pub spacing: f64,
+    /// Area of each particle, m^2: `volume_per_particle` for the lattice and the uniform fitted models, the
+    /// particle's piece of its layer's band for a graded one ([`Gear::particles_graded`]).
+    pub volumes: Vec<f64>,
+    /// Local spacing of each particle, metres: `spacing` except in the finer layers of a graded model.
+    pub spacings: Vec<f64>,
     /// The contact surface through the outermost particles of a surface-fitted model (empty for a lattice
     /// model): polylines on the exact outline, counter-clockwise (the gear on their left).
     pub surface_lines: Vec<SurfaceLine>,
@@ -154,6 +159,8 @@ impl Gear {
             on_surface: Vec::new(),
             volume_per_particle: dx * dx,
             spacing: dx,
+            volumes: Vec::new(),
+            spacings: Vec::new(),
             surface_lines: Vec::new(),
         };
         for row in &rows {
@@ -174,6 +181,8 @@ impl Gear {
                 }
             }
         }
+        out.volumes = vec![dx * dx; out.positions.len()];
+        out.spacings = vec![dx; out.positions.len()];
         Ok(out)
     }
 }
