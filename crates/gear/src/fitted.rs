@@ -367,23 +367,6 @@ impl Gear {
         if layers == 0 {
             return self.particles(teeth, rim_depth, hold_depth, dx, pose);
         }
-        let s_a = self.tip_thickness();
-        let by_tip = ((s_a / dx - 1.0) / 2.0).floor().max(0.0) as usize;
-        let by_rim = ((rim_depth / dx + 1e-9).floor() as usize).saturating_sub(1);
-        if layers > by_tip || layers > by_rim {
-            return Err(GearError::parameter(
-                "layers",
-                layers.to_string(),
-                format!(
-                    "the tip land ({}) must hold 2 layers + 1 spacings and the rim ({}) layers + 1 at spacing {}; \
-                     at most {} layers",
-                    mm(s_a),
-                    mm(rim_depth),
-                    mm(dx),
-                    by_tip.min(by_rim)
-                ),
-            ));
-        }
         self.particles_layered(
             teeth,
             rim_depth,
@@ -460,6 +443,23 @@ impl Gear {
     ) -> Result<GearParticles, GearError> {
         let lattice = self.particles(teeth, rim_depth, hold_depth, dx, pose)?;
         let graded = spacings.iter().any(|&s| s != dx);
+        let s_a = self.tip_thickness();
+        let by_tip = ((s_a / dx - 1.0) / 2.0).floor().max(0.0) as usize;
+        let by_rim = ((rim_depth / dx + 1e-9).floor() as usize).saturating_sub(1);
+        if !graded && (spacings.len() > by_tip || spacings.len() > by_rim) {
+            return Err(GearError::parameter(
+                "layers",
+                spacings.len().to_string(),
+                format!(
+                    "the tip land ({}) must hold 2 layers + 1 spacings and the rim ({}) layers + 1 at spacing {}; \
+                     at most {} layers",
+                    mm(s_a),
+                    mm(rim_depth),
+                    mm(dx),
+                    by_tip.min(by_rim)
+                ),
+            ));
+        }
         let s_min = spacings.iter().cloned().fold(dx, f64::min);
         let h = s_min / SAMPLES_PER_SPACING;
         let outline = self.dense_outline(teeth, h);
