@@ -652,8 +652,12 @@ pub fn graded_layer_spacings(
 /// [`FITTED_MIN_DISTANCE`] min(s, s').
 struct Taken {
     cell: f64,
-    buckets: HashMap<(i64, i64), Vec<([f64; 2], f64)>>,
+    /// Per cell: the particles admitted, each with its spacing.
+    buckets: HashMap<(i64, i64), Vec<SpacedPoint>>,
 }
+
+/// A point and the particle spacing there.
+type SpacedPoint = ([f64; 2], f64);
 
 impl Taken {
     /// `cell`: [`FITTED_MIN_DISTANCE`] times the smallest spacing of the model.

@@ -293,27 +293,32 @@ fn gear_bodies<const D: usize>(
     let with_key =
         |key: &'static str| move |e: gear::GearError| AppError::bad_input(format!("{key}: {e}"));
     let layers = gp.surface_layers as usize;
+    let surface_dx = case.discretization.surface_spacing();
     let (pin1, pin2) = contact_pins(&pair, &placement, gp.initial_gap);
     let p1 = pair
         .driver()
-        .particles_fitted_pinned(
+        .particles_graded(
             teeth,
             rim_depth,
             0.0,
             dx,
             &placement.driver,
+            surface_dx,
+            case.discretization.grading,
             layers,
             &[pin1],
         )
         .map_err(with_key("gear_pair.driver"))?;
     let p2 = pair
         .driven()
-        .particles_fitted_pinned(
+        .particles_graded(
             teeth,
             rim_depth,
             hold,
             dx,
             &placement.driven,
+            surface_dx,
+            case.discretization.grading,
             layers,
             &[pin2],
         )
@@ -335,7 +340,8 @@ fn gear_bodies<const D: usize>(
                 surface: &[bool],
                 turning: bool,
                 fixed: Vec<bool>,
-                contact_surface: Vec<SurfaceChain<D>>| {
+                contact_surface: Vec<SurfaceChain<D>>,
+                graded: Option<&gear::GearParticles>| {
         let velocities = if turning {
             positions
                 .iter()
@@ -349,6 +355,8 @@ fn gear_bodies<const D: usize>(
             material: mat,
             positions,
             particle_volume: volume,
+            particle_volumes: graded.map_or(Vec::new(), |p| p.volumes.clone()),
+            particle_spacings: graded.map_or(Vec::new(), |p| p.spacings.clone()),
             velocities,
             fixed,
             surface: surface.to_vec(),
@@ -357,6 +365,7 @@ fn gear_bodies<const D: usize>(
     };
     let (driver, driven) = if D == 2 {
         let points = |p: &gear::GearParticles| p.positions.iter().map(|x| vector::<D>(x)).collect();
+        let graded = case.discretization.is_graded();
         (
             body(
                 "driver",
@@ -366,6 +375,7 @@ fn gear_bodies<const D: usize>(
                 true,
                 Vec::new(),
                 gear_surface(&p1),
+                graded.then_some(&p1),
             ),
             body(
                 "driven",
@@ -375,6 +385,7 @@ fn gear_bodies<const D: usize>(
                 false,
                 held(&p2),
                 gear_surface(&p2),
+                graded.then_some(&p2),
             ),
         )
     } else {
@@ -393,6 +404,7 @@ fn gear_bodies<const D: usize>(
                 true,
                 Vec::new(),
                 Vec::new(),
+                None,
             ),
             body(
                 "driven",
@@ -402,6 +414,7 @@ fn gear_bodies<const D: usize>(
                 false,
                 held2,
                 Vec::new(),
+                None,
             ),
         )
     };
@@ -549,6 +562,8 @@ fn simple_body<const D: usize>(
         material: mat,
         positions: positions.iter().map(|p| vector::<D>(p)).collect(),
         particle_volume: volume,
+        particle_volumes: Vec::new(),
+        particle_spacings: Vec::new(),
         velocities,
         fixed,
         surface: Vec::new(),

@@ -815,6 +815,8 @@ mod tests {
                 material: ElasticMaterial::STEEL,
                 positions,
                 particle_volume: dx * dx,
+                particle_volumes: Vec::new(),
+                particle_spacings: Vec::new(),
                 velocities: vec![Vector::<2>::new(v, 0.0); n],
                 fixed: Vec::new(),
                 surface: Vec::new(),

@@ -103,6 +103,12 @@ pub struct BodySetup<const D: usize> {
     pub positions: Vec<Vector<D>>,
     /// Volume of each particle (dx^D, or dx^2 per metre of thickness in 2D), m^D.
     pub particle_volume: Real,
+    /// Volume of each particle where they differ (a graded model), m^D (empty: `particle_volume` for all).
+    pub particle_volumes: Vec<Real>,
+    /// Local spacing of each particle where it differs from [`SolverSettings::spacing`] (a graded model: the
+    /// smoothing length is `smoothing_ratio` times it), m (empty: uniform). Only the total-Lagrangian solver
+    /// takes graded particles.
+    pub particle_spacings: Vec<Real>,
     /// Initial velocity of each particle (empty: at rest), m/s.
     pub velocities: Vec<Vector<D>>,
     /// Particles held fixed (empty: none).
@@ -176,6 +182,8 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
                 ("velocities", body.velocities.len()),
                 ("fixed flags", body.fixed.len()),
                 ("surface flags", body.surface.len()),
+                ("particle volumes", body.particle_volumes.len()),
+                ("particle spacings", body.particle_spacings.len()),
             ];
             for (what, len) in lens {
                 if len != 0 && len != n {
@@ -185,6 +193,24 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
                     )));
                 }
             }
+            let mut sizes = body.particle_volumes.iter().chain(&body.particle_spacings);
+            if let Some(bad) = sizes.find(|v| !(v.is_finite() && **v > 0.0)) {
+                return Err(SphError::InvalidSetup(format!(
+                    "body `{}`: a particle volume or spacing of {bad}; each must be positive and finite",
+                    body.name
+                )));
+            }
+            if body
+                .particle_spacings
+                .iter()
+                .any(|&s| s != settings.spacing)
+            {
+                return Err(SphError::InvalidSetup(format!(
+                    "body `{}` has graded particles (spacings other than {} m); the updated-Lagrangian solver \
+                     has one smoothing length: use the total-Lagrangian formulation",
+                    body.name, settings.spacing
+                )));
+            }
             let m = body.material;
             let hooke = HookeConstants::of(&m, settings.stress_state);
             infos.push(BodyInfo {
@@ -193,8 +219,13 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
                 hooke,
                 sound_speed: m.p_wave_speed(settings.stress_state),
             });
-            let mass = m.density * body.particle_volume;
             for k in 0..n {
+                let volume = body
+                    .particle_volumes
+                    .get(k)
+                    .copied()
+                    .unwrap_or(body.particle_volume);
+                let mass = m.density * volume;
                 let fixed = body.fixed.get(k).copied().unwrap_or(false);
                 let v = if fixed {
                     Vector::<D>::zeros()

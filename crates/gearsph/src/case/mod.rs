@@ -119,9 +119,25 @@ pub struct Discretization {
     /// `contact_radius`: kernel support between particles of different bodies, in dx, in (0, 2 smoothing_ratio]
     /// (Imin & Geni (2014) eq. (13)). Default 1.0.
     pub contact_radius: f64,
+    /// `surface_spacing`: spacing of the particles at the gear surfaces, m, in (0, spacing]; below `spacing` the
+    /// surface-fitted layers are graded from it up to `spacing` (docs/graded-particles.md). Absent: `spacing`
+    /// (uniform).
+    pub surface_spacing: Option<f64>,
+    /// `grading`: the largest ratio between the spacings of neighbouring graded layers, in (1, 2]. Default 1.2.
+    pub grading: f64,
 }
 
 impl Discretization {
+    /// The spacing at the gear surfaces, m: `surface_spacing`, or `spacing` when it is not given.
+    pub fn surface_spacing(&self) -> f64 {
+        self.surface_spacing.unwrap_or(self.spacing)
+    }
+
+    /// The gear surfaces are graded: a surface spacing below the spacing.
+    pub fn is_graded(&self) -> bool {
+        self.surface_spacing() < self.spacing
+    }
+
     /// The smoothing length h = smoothing_ratio * dx, m.
     pub fn smoothing_length(&self) -> f64 {
         self.smoothing_ratio * self.spacing
@@ -637,6 +653,8 @@ impl Case {
                 smoothing_ratio: 1.2,
                 kernel: KernelChoice::CubicSpline,
                 contact_radius: 1.0,
+                surface_spacing: None,
+                grading: 1.2,
             },
             solver: SolverSettings {
                 end_time: 20e-6,

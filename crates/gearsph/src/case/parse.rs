@@ -243,6 +243,12 @@ fn discretization(p: &mut Vec<Problem>, t: &mut TableReader, d: &Discretization)
             d.kernel,
         ),
         contact_radius: t.number_or(p, "contact_radius", d.contact_radius),
+        surface_spacing: t
+            .number(p, "surface_spacing")
+            .ok()
+            .flatten()
+            .or(d.surface_spacing),
+        grading: t.number_or(p, "grading", d.grading),
     }
 }
 

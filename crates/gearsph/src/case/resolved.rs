@@ -107,6 +107,23 @@ pub(super) fn write(case: &Case, header_comment: &str) -> String {
         number(d.contact_radius),
         "kernel support between bodies, in dx",
     );
+    match d.surface_spacing {
+        Some(v) => o.key(
+            "surface_spacing",
+            number(v),
+            "m, spacing at the gear surfaces, graded up to spacing",
+        ),
+        None => o.key(
+            "# surface_spacing",
+            number(d.spacing),
+            "m, not set: the spacing (uniform)",
+        ),
+    }
+    o.key(
+        "grading",
+        number(d.grading),
+        "largest ratio of neighbouring graded layer spacings",
+    );
 
     let s = &case.solver;
     o.section("[solver]");

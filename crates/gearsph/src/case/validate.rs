@@ -92,6 +92,51 @@ fn fmt_point(p: Point, dim: usize) -> String {
     )
 }
 
+/// `discretization.surface_spacing` and `grading`: graded layers are built along the gear surfaces and need the
+/// total-Lagrangian formulation (one smoothing length per particle) and the surface contact (a penalty per
+/// vertex spacing).
+fn graded_surfaces(c: &mut Checker, case: &Case) {
+    let d = &case.discretization;
+    let s = &case.solver;
+    if let Some(v) = d.surface_spacing {
+        c.require(
+            v > 0.0 && v <= d.spacing,
+            "discretization.surface_spacing",
+            v,
+            &format!("in (0, discretization.spacing = {}] (m)", fmt(d.spacing)),
+        );
+    }
+    c.require(
+        d.grading > 1.0 && d.grading <= 2.0,
+        "discretization.grading",
+        d.grading,
+        "in (1, 2]: the largest ratio between neighbouring layer spacings",
+    );
+    if !d.is_graded() || d.surface_spacing() <= 0.0 {
+        return;
+    }
+    let value = fmt(d.surface_spacing());
+    let mut refuse = |why: &str| {
+        c.problems.push(Problem::with_value(
+            "discretization.surface_spacing",
+            value.clone(),
+            why,
+        ))
+    };
+    if case.gear_pair.is_none() {
+        refuse("graded particles are built along the gear surfaces: the case needs a [gear_pair]");
+    }
+    if case.domain.dimension == Dimension::Three {
+        refuse("graded particles are implemented for 2D gear models");
+    }
+    if s.formulation != Formulation::TotalLagrangian || s.contact != ContactModel::Surface {
+        refuse(
+            "graded particles need solver.formulation = \"total_lagrangian\" (a smoothing length per particle) \
+             and solver.contact = \"surface\" (solver.scheme = \"recommended\")",
+        );
+    }
+}
+
 /// All problems of `case`; bodies flagged in `tainted` (whose shape could not be read and is a stand-in) are
 /// left out of the shape, overlap and resolution checks, as are bodies whose shape is out of range.
 pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
@@ -198,7 +243,7 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
         if case
             .gear_pair
             .as_ref()
-            .is_some_and(|g| g.surface_layers == 0)
+            .is_some_and(|g| g.surface_layers == 0 && !d.is_graded())
         {
             c.problems.push(Problem::with_value(
                 "gear_pair.surface_layers",
@@ -208,6 +253,7 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
             ));
         }
     }
+    graded_surfaces(&mut c, case);
     if s.formulation == Formulation::TotalLagrangian && s.contact == ContactModel::KernelRadius {
         c.problems.push(Problem::with_value(
             "solver.contact",

@@ -57,6 +57,8 @@ fn blocks<const D: usize>(per_block: [usize; 3], dx: f64) -> Vec<BodySetup<D>> {
                 material: ElasticMaterial::STEEL,
                 positions,
                 particle_volume: dx.powi(D as i32),
+                particle_volumes: Vec::new(),
+                particle_spacings: Vec::new(),
                 velocities: vec![Vector::<D>::from_fn(|a, _| if a == 0 { v } else { 0.0 }); n],
                 fixed: Vec::new(),
                 surface: Vec::new(),

@@ -157,7 +157,8 @@ mod tests {
             .map(|k| Vector::<2>::new(k as Real * dx, 0.0))
             .collect();
         let volume = vec![dx * dx; 5];
-        let pairs = ReferencePairs::build::<CubicSpline>(&reference, &[0; 5], &volume, 1.2 * dx);
+        let pairs =
+            ReferencePairs::build::<CubicSpline>(&reference, &[0; 5], &volume, &[1.2 * dx; 5]);
         let correction = reference_corrections(&reference, &volume, &pairs);
         assert_eq!(
             correction[2],

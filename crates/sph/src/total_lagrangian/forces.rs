@@ -37,6 +37,8 @@ pub struct TlForceInputs<'a, const D: usize> {
     pub body: &'a [u16],
     /// P-wave speed of each body, m/s.
     pub sound_speed: &'a [Real],
+    /// Smoothing length h of each particle, m; a pair's is the mean `h_ij = (h_i + h_j) / 2`.
+    pub smoothing: &'a [Real],
     /// The hourglass moments of this configuration, if the control is on.
     pub hourglass: Option<&'a HourglassMoments<D>>,
 }
@@ -44,8 +46,6 @@ pub struct TlForceInputs<'a, const D: usize> {
 /// Settings of the internal-force stage.
 #[derive(Clone, Copy, Debug)]
 pub struct TlForceSettings {
-    /// Smoothing length h, m.
-    pub h: Real,
     /// Artificial viscosity, if on.
     pub viscosity: Option<ArtificialViscosity>,
 }
@@ -62,7 +62,7 @@ pub fn internal_acceleration_of<K: Kernel, const D: usize>(
     let pb_i = inp.pk1_corrected[i];
     let v0_i = inp.volume0[i];
     let c = inp.sound_speed[b_i];
-    let support = K::SUPPORT * s.h;
+    let h_i = inp.smoothing[i];
     let mut force = inp
         .hourglass
         .map_or(Vector::<D>::zeros(), |hg| hg.own_force(i));
@@ -76,12 +76,13 @@ pub fn internal_acceleration_of<K: Kernel, const D: usize>(
         if let Some(av) = &s.viscosity {
             let x_ji = inp.position[j] - x_i;
             let r = x_ji.norm();
-            if r > 0.0 && r < support {
+            let h_ij = 0.5 * (h_i + inp.smoothing[j]);
+            if r > 0.0 && r < K::SUPPORT * h_ij {
                 let x_ij = -x_ji;
                 let v_ij = v_i - inp.velocity[j];
                 let rho = 0.5 * (inp.density[i] + inp.density[j]);
-                let pi = monaghan_pi(&x_ij, &v_ij, s.h, c, rho, av);
-                let grad = x_ij * (K::dw_dr::<D>(r, s.h) / r);
+                let pi = monaghan_pi(&x_ij, &v_ij, h_ij, c, rho, av);
+                let grad = x_ij * (K::dw_dr::<D>(r, h_ij) / r);
                 force -= grad * (pi * inp.mass[i] * inp.mass[j]);
             }
         }

@@ -189,7 +189,12 @@ mod tests {
             .collect();
         let volume = vec![dx * dx; 20];
         let body = vec![0u16; 20];
-        let pairs = ReferencePairs::build::<CubicSpline>(&reference, &body, &volume, 1.3 * dx);
+        let pairs = ReferencePairs::build::<CubicSpline>(
+            &reference,
+            &body,
+            &volume,
+            &vec![1.3 * dx; reference.len()],
+        );
         let correction = reference_corrections(&reference, &volume, &pairs);
         let gradient_sum = corrected_gradient_sums(&volume, &pairs, &correction);
         Block {

@@ -97,6 +97,11 @@ pub struct TotalLagrangianSolver<K: Kernel, const D: usize> {
     particles: Particles<D>,
     reference: Vec<Vector<D>>,
     volume0: Vec<Real>,
+    /// Smoothing length of each particle, m: `smoothing_ratio` times its spacing (graded models), `radii.h`
+    /// otherwise.
+    smoothing: Vec<Real>,
+    /// The smallest smoothing length, m: it sets the time step and the per-step displacement limit.
+    smoothing_min: Real,
     pairs: ReferencePairs<D>,
     correction: Vec<Matrix<D>>,
     gradient_sum: Vec<Vector<D>>,
@@ -128,19 +133,56 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         check_tl_settings(&tl)?;
         let chains: Vec<_> = bodies.iter().map(|b| b.contact_surface.clone()).collect();
         let body_sizes: Vec<usize> = bodies.iter().map(|b| b.positions.len()).collect();
+        let dx = settings.spacing;
+        let given_spacing: Vec<Real> = bodies
+            .iter()
+            .flat_map(|b| match b.particle_spacings.is_empty() {
+                true => vec![dx; b.positions.len()],
+                false => b.particle_spacings.clone(),
+            })
+            .collect();
+        let graded = given_spacing.iter().any(|&s| s != dx);
+        if graded && bodies.len() > 1 && matches!(tl.contact, TlContact::Penalty(_)) {
+            return Err(SphError::InvalidSetup(
+                "graded particles need the surface contact between bodies (the particle-pair penalty contact \
+                 has one spacing)"
+                    .into(),
+            ));
+        }
+        let bodies = bodies
+            .into_iter()
+            .map(|b| BodySetup {
+                particle_spacings: Vec::new(),
+                ..b
+            })
+            .collect();
         let Solver {
             settings,
             radii,
             bodies,
             sound_speed,
             particles,
-            clock,
+            mut clock,
             ..
         } = Solver::<K, D>::new(settings, bodies)?;
         let n = particles.len();
         let reference = particles.position.clone();
         let volume0: Vec<Real> = (0..n).map(|i| particles.volume(i)).collect();
-        let pairs = ReferencePairs::build::<K>(&reference, &particles.body, &volume0, radii.h);
+        let spacing: Vec<Real> = particles
+            .original_index
+            .iter()
+            .map(|&o| given_spacing[o as usize])
+            .collect();
+        let smoothing: Vec<Real> = spacing
+            .iter()
+            .map(|&s| if s == dx { radii.h } else { radii.h * s / dx })
+            .collect();
+        let smoothing_min = smoothing.iter().cloned().fold(radii.h, Real::min);
+        if graded {
+            clock = TimeStepControl::new(settings.cfl, smoothing_min);
+            clock.set_floor_from(sound_speed.iter().cloned().fold(0.0, Real::max));
+        }
+        let pairs = ReferencePairs::build::<K>(&reference, &particles.body, &volume0, &smoothing);
         let correction = reference_corrections(&reference, &volume0, &pairs);
         let gradient_sum = corrected_gradient_sums(&volume0, &pairs, &correction);
         let modulus = |b: &BodyInfo| b.material.density * b.sound_speed * b.sound_speed;
@@ -168,15 +210,13 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
                     w.push((p as u32, own));
                     w
                 };
-                SurfaceContact::new(&chains, &reference, carriers)
+                SurfaceContact::new(&chains, &reference, &spacing, carriers)
             }
             _ => SurfaceContact::default(),
         };
         let contact_dt = match contact {
             _ if bodies.len() < 2 => Real::INFINITY,
-            TlContact::Surface(s) => {
-                surfaces.stable_time_step(&s, settings.spacing, &particles.mass, settings.cfl)
-            }
+            TlContact::Surface(s) => surfaces.stable_time_step(&s, &particles.mass, settings.cfl),
             TlContact::Penalty(contact) => {
                 let min_mass = particles
                     .mass
@@ -200,6 +240,8 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             particles,
             reference,
             volume0,
+            smoothing,
+            smoothing_min,
             pairs,
             correction,
             gradient_sum,
@@ -301,7 +343,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
     }
 
     fn drift(&mut self, dt: Real) -> Result<(), SphError> {
-        let h = self.radii.h;
+        let h = self.smoothing_min;
         match integrator::drift(&mut self.particles, dt, h) {
             Some((i, d)) => Err(SphError::MovedTooFar {
                 displacement: d,
@@ -411,10 +453,10 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             pk1_corrected: &self.pk1_corrected,
             body: &p.body,
             sound_speed: &self.sound_speed,
+            smoothing: &self.smoothing,
             hourglass: (self.tl.hourglass > 0.0).then_some(&moments),
         };
         let settings = TlForceSettings {
-            h: self.radii.h,
             viscosity: self.settings.viscosity,
         };
         internal_accelerations::<K, D>(&inputs, &self.pairs, &settings, &mut self.internal);
@@ -431,13 +473,8 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
                 &self.deformation,
             );
             self.contact.fill(Vector::<D>::zeros());
-            self.surfaces.add_accelerations(
-                &surface,
-                self.settings.spacing,
-                &p.mass,
-                dt,
-                &mut self.contact,
-            );
+            self.surfaces
+                .add_accelerations(&surface, &p.mass, dt, &mut self.contact);
         } else if let TlContact::Penalty(pc) = self.tl.contact {
             let mut contact = std::mem::take(&mut self.contact);
             penalty_accelerations::<K, D>(
@@ -550,9 +587,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             return 0.0;
         }
         let pc = match &self.tl.contact {
-            TlContact::Surface(surface) => {
-                return self.surfaces.energy(surface, self.settings.spacing)
-            }
+            TlContact::Surface(surface) => return self.surfaces.energy(surface),
             TlContact::Penalty(pc) => pc,
         };
         penalty_contact_energy(

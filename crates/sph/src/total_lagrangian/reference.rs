@@ -33,28 +33,45 @@ pub struct ReferencePairs<const D: usize> {
 }
 
 impl<const D: usize> ReferencePairs<D> {
-    /// The pairs of the same body closer than the support `2h` of kernel `K` at the reference positions, with
-    /// the reference volumes `volume`.
+    /// The pairs of the same body closer than the support of kernel `K` at the reference positions, with the
+    /// reference volumes `volume` and each particle's smoothing length `h`: a pair (i, j) has the mean
+    /// `h_ij = (h_i + h_j) / 2` (symmetric, so `g_ji = -g_ij`), and is kept while `|X_ij| < support h_ij`.
     pub fn build<K: Kernel>(
         reference: &[Vector<D>],
         body: &[u16],
         volume: &[Real],
-        h: Real,
+        h: &[Real],
     ) -> Self {
-        let list = NeighbourList::build(reference, K::SUPPORT * h);
+        let uniform = h.iter().all(|&x| x == h[0]);
+        let (list, graded) = match h.first() {
+            Some(&h0) if uniform => (NeighbourList::build(reference, K::SUPPORT * h0), Vec::new()),
+            _ => (
+                NeighbourList::default(),
+                graded_rows(reference, h, K::SUPPORT),
+            ),
+        };
+        let row = |i: usize| -> &[u32] {
+            if uniform {
+                list.of(i)
+            } else {
+                &graded[i]
+            }
+        };
         let per_particle: Vec<Vec<ReferencePair<D>>> = (0..reference.len())
             .into_par_iter()
             .map(|i| {
-                list.of(i)
+                row(i)
                     .iter()
-                    .filter(|&&j| body[j as usize] == body[i])
-                    .map(|&j| {
+                    .copied()
+                    .filter(|&j| body[j as usize] == body[i])
+                    .map(|j| {
                         let x_ij = reference[i] - reference[j as usize];
                         let r = x_ij.norm();
+                        let h_ij = 0.5 * (h[i] + h[j as usize]);
                         ReferencePair {
                             j,
-                            grad_w: x_ij * (K::dw_dr::<D>(r, h) / r),
-                            hourglass_weight: volume[i] * volume[j as usize] * K::w::<D>(r, h)
+                            grad_w: x_ij * (K::dw_dr::<D>(r, h_ij) / r),
+                            hourglass_weight: volume[i] * volume[j as usize] * K::w::<D>(r, h_ij)
                                 / (r * r),
                         }
                     })
@@ -89,6 +106,67 @@ impl<const D: usize> ReferencePairs<D> {
     pub fn pair_count(&self) -> usize {
         self.pairs.len()
     }
+}
+
+/// The neighbours of graded particles, each row rising: every j with `|X_i - X_j| < support (h_i + h_j) / 2`.
+/// Such a pair lies within `support max(h_i, h_j)`, so it is found by the search around the particle of the
+/// larger h, and entered in both rows. One search per particle with its own radius, over a grid with cells of
+/// at least an eighth of the largest radius (so that the searches of the coarse particles visit few cells):
+/// [`NeighbourList`] has one radius for all.
+fn graded_rows<const D: usize>(
+    reference: &[Vector<D>],
+    h: &[Real],
+    support: Real,
+) -> Vec<Vec<u32>> {
+    let n = reference.len();
+    let h_max = h.iter().cloned().fold(0.0, Real::max);
+    let h_min = h.iter().cloned().fold(Real::INFINITY, Real::min);
+    let cell = (support * h_min).max(support * h_max / 8.0);
+    let key = |x: &Vector<D>| -> [i64; D] { std::array::from_fn(|d| (x[d] / cell).floor() as i64) };
+    let mut grid: std::collections::HashMap<[i64; D], Vec<u32>> = std::collections::HashMap::new();
+    for (i, x) in reference.iter().enumerate() {
+        grid.entry(key(x)).or_default().push(i as u32);
+    }
+    let found: Vec<Vec<u32>> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let radius = support * h[i];
+            let reach = (radius / cell).ceil() as i64;
+            let centre = key(&reference[i]);
+            let mut out = Vec::new();
+            let cells = (2 * reach + 1).pow(D as u32);
+            for c in 0..cells {
+                let mut k = centre;
+                let mut rest = c;
+                for item in k.iter_mut() {
+                    *item += rest % (2 * reach + 1) - reach;
+                    rest /= 2 * reach + 1;
+                }
+                if let Some(members) = grid.get(&k) {
+                    for &j in members {
+                        let ju = j as usize;
+                        let r = (reference[ju] - reference[i]).norm();
+                        if ju != i && h[ju] <= h[i] && r < support * 0.5 * (h[i] + h[ju]) {
+                            out.push(j);
+                        }
+                    }
+                }
+            }
+            out
+        })
+        .collect();
+    let mut rows: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for (i, row) in found.iter().enumerate() {
+        for &j in row {
+            rows[i].push(j);
+            rows[j as usize].push(i as u32);
+        }
+    }
+    rows.par_iter_mut().for_each(|row| {
+        row.sort_unstable();
+        row.dedup();
+    });
+    rows
 }
 
 /// `B0_i = (sum_j V0_j (X_j - X_i) (x) g_ij)^-1` for every particle; the identity where the matrix is nearly

@@ -17,6 +17,8 @@ pub fn steel_body<const D: usize>(
         material: ElasticMaterial::STEEL,
         positions,
         particle_volume: volume,
+        particle_volumes: Vec::new(),
+        particle_spacings: Vec::new(),
         velocities: vec![velocity; n],
         fixed: Vec::new(),
         surface: Vec::new(),

@@ -187,6 +187,8 @@ pub struct SurfaceContact<const D: usize> {
     area: Vec<Real>,
     /// Longest segment, reference configuration, m.
     longest: Real,
+    /// Particle spacing dx at each vertex (its particle's), m: sets the penalty `s M / dx`.
+    spacing: Vec<Real>,
     position: Vec<Vector<D>>,
     normal: Vec<Vector<D>>,
     velocity: Vec<Vector<D>>,
@@ -212,11 +214,12 @@ fn right_normal<const D: usize>(t: &Vector<D>) -> Vector<D> {
 impl<const D: usize> SurfaceContact<D> {
     /// Builds the contact surfaces: `chains[b]` are body `b`'s chains, with particle indices already mapped to the
     /// solver's particle order; `carriers(p, d)` gives the particles and weights `c_k` that carry the point
-    /// `X_p + d` (`y = X_p + d + sum_k c_k u_k`, weights summing to 1). Positions and normals are set from the
-    /// reference state.
+    /// `X_p + d` (`y = X_p + d + sum_k c_k u_k`, weights summing to 1); `spacing[p]` is particle p's spacing, the
+    /// dx of the penalty at its vertex. Positions and normals are set from the reference state.
     pub fn new(
         chains: &[Vec<SurfaceChain<D>>],
         reference: &[Vector<D>],
+        spacing: &[Real],
         carriers: impl Fn(usize, &Vector<D>) -> Vec<(u32, Real)>,
     ) -> Self {
         assert_eq!(D, 2, "surface contact is implemented in 2D");
@@ -255,6 +258,7 @@ impl<const D: usize> SurfaceContact<D> {
             .map(|v| reference[s.particle[v] as usize] + s.offset0[v])
             .collect();
         s.reference = s.position.clone();
+        s.spacing = s.particle.iter().map(|&p| spacing[p as usize]).collect();
         for v in 0..n {
             s.carrier_start.push(s.carriers.len() as u32);
             s.carriers
@@ -486,11 +490,14 @@ impl<const D: usize> SurfaceContact<D> {
         v: usize,
         grid: &CellGrid<D>,
         radius: Real,
-        eps: Real,
-        dashpot: Real,
-        mu: Real,
+        settings: &SurfaceContactSettings,
         dt: Real,
     ) -> PassResult<D> {
+        let (eps, dashpot, mu) = (
+            settings.penalty(self.spacing[v]),
+            settings.dashpot(self.spacing[v]),
+            settings.friction,
+        );
         let none = PassResult {
             contribution: None,
             friction: Vector::<D>::zeros(),
@@ -578,7 +585,6 @@ impl<const D: usize> SurfaceContact<D> {
     pub fn add_accelerations(
         &mut self,
         settings: &SurfaceContactSettings,
-        spacing: Real,
         mass: &[Real],
         dt: Real,
         out: &mut [Vector<D>],
@@ -587,14 +593,12 @@ impl<const D: usize> SurfaceContact<D> {
         if n == 0 {
             return;
         }
-        let eps = settings.penalty(spacing);
-        let dashpot = settings.dashpot(spacing);
         // Far enough to find the segment of a vertex that passed through it (up to 2.5 segments deep).
         let radius = 3.0 * self.longest;
         let grid = CellGrid::new(&self.position, radius);
         let results: Vec<_> = (0..n)
             .into_par_iter()
-            .map(|v| self.pass(v, &grid, radius, eps, dashpot, settings.friction, dt))
+            .map(|v| self.pass(v, &grid, radius, settings, dt))
             .collect();
         for f in self.force.iter_mut() {
             *f = Vector::<D>::zeros();
@@ -623,12 +627,12 @@ impl<const D: usize> SurfaceContact<D> {
 
     /// Potential energy of the contact springs, `sum_v 1/2 (1/2 eps A_v g_v^2)` over the slave passes of the last
     /// evaluation, J (J/m in 2D); with damping and friction off, kinetic + strain + this is conserved.
-    pub fn energy(&self, settings: &SurfaceContactSettings, spacing: Real) -> Real {
-        let eps = settings.penalty(spacing);
+    pub fn energy(&self, settings: &SurfaceContactSettings) -> Real {
         self.penetration
             .iter()
             .zip(&self.area)
-            .map(|(g, a)| 0.25 * eps * a * g * g)
+            .zip(&self.spacing)
+            .map(|((g, a), &dx)| 0.25 * settings.penalty(dx) * a * g * g)
             .sum()
     }
 
@@ -696,11 +700,9 @@ impl<const D: usize> SurfaceContact<D> {
     pub fn stable_time_step(
         &self,
         settings: &SurfaceContactSettings,
-        spacing: Real,
         mass: &[Real],
         cfl: Real,
     ) -> Real {
-        let eps = settings.penalty(spacing);
         let omega2 = (0..self.len())
             .map(|v| {
                 let inertia: Real = self
@@ -708,7 +710,7 @@ impl<const D: usize> SurfaceContact<D> {
                     .iter()
                     .map(|&(k, c)| c * c / mass[k as usize])
                     .sum();
-                2.0 * eps * self.area[v] * inertia
+                2.0 * settings.penalty(self.spacing[v]) * self.area[v] * inertia
             })
             .fold(0.0, Real::max);
         if omega2 > 0.0 {

@@ -32,8 +32,10 @@ fn two_faces(step_a: Real, step_b: Real, overlap: Real) -> (SurfaceContact<2>, V
     cb.particles.iter_mut().for_each(|p| *p += offset);
     let reference: Vec<V> = pa.iter().chain(pb.iter()).cloned().collect();
     let own = |p: usize, _: &V| vec![(p as u32, 1.0)];
+    // The penalty's dx is face a's spacing on both faces.
+    let spacing = vec![step_a; reference.len()];
     (
-        SurfaceContact::new(&[vec![ca], vec![cb]], &reference, own),
+        SurfaceContact::new(&[vec![ca], vec![cb]], &reference, &spacing, own),
         reference,
     )
 }
@@ -53,7 +55,7 @@ fn uniform_penetration_of_unlike_faces_gives_uniform_pressure_on_both() {
     let (mut sc, reference) = two_faces(dx, 0.7 * dx, g);
     let mass = vec![1.0; reference.len()];
     let mut acc = vec![V::zeros(); reference.len()];
-    sc.add_accelerations(&settings(), dx, &mass, 0.0, &mut acc);
+    sc.add_accelerations(&settings(), &mass, 0.0, &mut acc);
     let eps = settings().penalty(dx);
     let p = sc.pressures();
     // Interior vertices, away from the ends of the overlap of the two faces.
@@ -79,9 +81,9 @@ fn separated_surfaces_carry_no_force_and_touching_vertices_have_zero_gap() {
     let (mut sc, reference) = two_faces(dx, dx, -1e-9);
     let mass = vec![1.0; reference.len()];
     let mut acc = vec![V::zeros(); reference.len()];
-    sc.add_accelerations(&settings(), dx, &mass, 0.0, &mut acc);
+    sc.add_accelerations(&settings(), &mass, 0.0, &mut acc);
     assert!(acc.iter().all(|a| *a == V::zeros()));
-    assert_eq!(sc.energy(&settings(), dx), 0.0);
+    assert_eq!(sc.energy(&settings()), 0.0);
 }
 
 #[test]
@@ -90,13 +92,13 @@ fn a_face_pushed_through_the_other_is_reported_not_pushed_back() {
     let (mut sc, reference) = two_faces(dx, dx, 0.6 * dx);
     let mass = vec![1.0; reference.len()];
     let mut acc = vec![V::zeros(); reference.len()];
-    sc.add_accelerations(&settings(), dx, &mass, 0.0, &mut acc);
+    sc.add_accelerations(&settings(), &mass, 0.0, &mut acc);
     let (depth, _) = sc.passed_through().expect("reported");
     assert!((depth - 0.6 * dx).abs() < 1e-12);
     assert!(acc.iter().all(|a| *a == V::zeros()));
     // Within reach it is a contact, not a failure.
     let (mut sc, _) = two_faces(dx, dx, 0.4 * dx);
-    sc.add_accelerations(&settings(), dx, &mass, 0.0, &mut acc);
+    sc.add_accelerations(&settings(), &mass, 0.0, &mut acc);
     assert!(sc.passed_through().is_none());
 }
 
@@ -108,7 +110,7 @@ fn total_force_on_a_face_is_minus_the_energy_gradient() {
         let (mut sc, reference) = two_faces(dx, 0.7 * dx, g);
         let mass = vec![1.0; reference.len()];
         let mut acc = vec![V::zeros(); reference.len()];
-        sc.add_accelerations(&s, dx, &mass, 0.0, &mut acc);
+        sc.add_accelerations(&s, &mass, 0.0, &mut acc);
         let fy: Real = sc
             .force
             .iter()
@@ -116,7 +118,7 @@ fn total_force_on_a_face_is_minus_the_energy_gradient() {
             .filter(|(_, &b)| b == 0)
             .map(|(f, _)| f[1])
             .sum();
-        (sc.energy(&s, dx), fy)
+        (sc.energy(&s), fy)
     };
     let (g, h) = (2e-7, 1e-10);
     let (_, force) = energy(g);
@@ -146,7 +148,7 @@ fn friction_caps_at_coulomb_and_sticks_below() {
     sc.update_geometry(&reference, &reference, &velocity, &f);
     let mut acc = vec![V::zeros(); reference.len()];
     // A large slip: the friction is mu times the normal force, against the slip.
-    sc.add_accelerations(&s, dx, &mass, 1.0, &mut acc);
+    sc.add_accelerations(&s, &mass, 1.0, &mut acc);
     let sum = |sc: &SurfaceContact<2>| -> V {
         sc.force
             .iter()
@@ -163,7 +165,7 @@ fn friction_caps_at_coulomb_and_sticks_below() {
     let (mut sc, _) = two_faces(dx, dx, g);
     sc.update_geometry(&reference, &reference, &velocity, &f);
     let mut acc = vec![V::zeros(); reference.len()];
-    sc.add_accelerations(&s, dx, &mass, 1e-12, &mut acc);
+    sc.add_accelerations(&s, &mass, 1e-12, &mut acc);
     let total = sum(&sc);
     assert!(
         total[0] < 0.0 && total[0].abs() < 0.03 * total[1].abs(),
