@@ -64,3 +64,35 @@ pub fn contact_curvature(g: &GearModel) -> (f64, f64) {
     let rho2 = rho(r2, g.pair.driven().base_radius());
     (r2, rho1 * rho2 / (rho1 + rho2))
 }
+
+/// Hertz's peak pressure of two cylinders of reduced radius `reduced_radius` under a line load `force` (N/m):
+/// `p0 = sqrt(F' E* / (pi rho_red))`, with the contact modulus `E* = E / (2 (1 - nu^2))` of two bodies of one
+/// material, Pa.
+pub fn hertz_peak_pressure(
+    force: f64,
+    reduced_radius: f64,
+    material: &sph::ElasticMaterial,
+) -> f64 {
+    let e_star = material.youngs_modulus / (2.0 * (1.0 - material.poisson_ratio.powi(2)));
+    (force * e_star / (std::f64::consts::PI * reduced_radius)).sqrt()
+}
+
+/// The largest relative deviation of the contact pressure from [`hertz_peak_pressure`] of the same row's force,
+/// over the history rows whose contact force exceeds half its peak, and how many rows that is; `force` and
+/// `pressure` are the history's `contact_force_n` and `max_contact_pressure_pa`.
+pub fn hertz_deviation(
+    force: &[f64],
+    pressure: &[f64],
+    reduced_radius: f64,
+    material: &sph::ElasticMaterial,
+) -> (f64, usize) {
+    let peak = force.iter().cloned().fold(0.0, f64::max);
+    force
+        .iter()
+        .zip(pressure)
+        .filter(|(f, _)| peak > 0.0 && **f > 0.5 * peak)
+        .fold((0.0, 0), |(worst, n), (f, p)| {
+            let p0 = hertz_peak_pressure(*f, reduced_radius, material);
+            (f64::max(worst, (p / p0 - 1.0).abs()), n + 1)
+        })
+}

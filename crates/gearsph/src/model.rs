@@ -420,7 +420,12 @@ fn gear_bodies<const D: usize>(
     };
     let flank = pair
         .driven()
-        .flank_line(placement.driven_flank, 200, 0.5 * dx)
+        // Through the outermost particles (half a surface spacing inside), sampled finer than they are spaced.
+        .flank_line(
+            placement.driven_flank,
+            (200.0 * dx / surface_dx).ceil() as usize,
+            0.5 * surface_dx,
+        )
         .into_iter()
         .map(|f| gear::FlankPoint {
             point: placement.driven.apply(f.point),

@@ -33,8 +33,11 @@ pub fn interpolate<S: Simulation<D>, const D: usize>(
     body: Option<u16>,
 ) -> Vec<Option<Sample<D>>> {
     let p = solver.particles();
-    let h = solver.radii().h;
-    let support = S::Kernel::SUPPORT * h;
+    // Graded particles: each particle's own kernel (a gather of W(r, h_j)), searched within the largest support.
+    let lengths = solver.smoothing_lengths();
+    let h_of = |j: usize| lengths.map_or(solver.radii().h, |l| l[j]);
+    let h_max = lengths.map_or(solver.radii().h, |l| l.iter().cloned().fold(0.0, Real::max));
+    let support = S::Kernel::SUPPORT * h_max;
     let grid = CellGrid::new(&p.position, support);
     points
         .iter()
@@ -47,7 +50,7 @@ pub fn interpolate<S: Simulation<D>, const D: usize>(
                 if body.is_some_and(|b| p.body[j] != b) {
                     return;
                 }
-                let w = p.volume(j) * S::Kernel::w::<D>((x - p.position[j]).norm(), h);
+                let w = p.volume(j) * S::Kernel::w::<D>((x - p.position[j]).norm(), h_of(j));
                 wsum += w;
                 stress += p.stress[j] * w;
                 szz += p.stress_zz[j] * w;

@@ -748,6 +748,11 @@ pub trait Simulation<const D: usize> {
     fn bodies(&self) -> &[BodyInfo];
     /// Kernel radii (h is used for interpolation).
     fn radii(&self) -> &KernelRadii;
+    /// The smoothing length of each particle where they differ (graded particles), m; `None`: `radii().h` for
+    /// all.
+    fn smoothing_lengths(&self) -> Option<&[Real]> {
+        None
+    }
     /// Simulated time, s.
     fn time(&self) -> Real;
     /// Steps taken.

@@ -2,6 +2,7 @@
 //! default run twice, with the paper's scheme and with the scheme docs/validation.md recommends.
 
 use super::run_cmd::{command_line, embedded_case, print_result_line, set_threads};
+use crate::gear_stress::hertz_deviation;
 use crate::report::study_figures;
 use crate::run::{run_case, RunOptions, RunResult};
 use crate::AppResult;
@@ -14,7 +15,9 @@ pub struct ReproduceArgs {
     /// Output directory.
     #[arg(long, default_value = "out/paper")]
     pub out: PathBuf,
-    /// Half the default particle spacing (about four times the cost in 2D).
+    /// Finer runs: the paper's scheme at half the default spacing (about four times the cost), the recommended
+    /// one with graded gear surfaces of 20 um spacing, and a convergence table of the surface spacing (80, 40,
+    /// 20 um; 240 rpm, 0-10 us) in report.md. About half an hour on 2 cores.
     #[arg(long)]
     pub fine: bool,
     /// The 3D variant (one tooth pair extruded over the face width); much more costly.
@@ -54,6 +57,8 @@ struct SchemeRuns {
     /// Relative to `--out`.
     subdir: &'static str,
     overrides: &'static [&'static str],
+    /// What `--fine` sets besides.
+    fine: &'static [&'static str],
 }
 
 const PAPER: SchemeRuns = SchemeRuns {
@@ -62,6 +67,7 @@ const PAPER: SchemeRuns = SchemeRuns {
     label: "paper's scheme",
     subdir: "",
     overrides: &["solver.scheme=\"paper\""],
+    fine: &["discretization.spacing=0.1e-3"],
 };
 
 const RECOMMENDED: SchemeRuns = SchemeRuns {
@@ -70,7 +76,11 @@ const RECOMMENDED: SchemeRuns = SchemeRuns {
     label: "recommended scheme",
     subdir: "recommended",
     overrides: &["solver.scheme=\"recommended\""],
+    fine: &["discretization.surface_spacing=20e-6"],
 };
+
+/// The surface spacings of the convergence table of `reproduce --fine`, m, coarsest first.
+pub const CONVERGENCE_SURFACE_SPACINGS: [f64; 3] = [80e-6, 40e-6, 20e-6];
 
 impl Scheme {
     fn runs(self) -> Vec<SchemeRuns> {
@@ -146,6 +156,9 @@ pub fn reproduce_command(a: &ReproduceArgs) -> AppResult<()> {
             &out.join("figures"),
             &a.out,
         ));
+        if a.fine && !a.three_d && scheme.subdir == RECOMMENDED.subdir {
+            report.push_str(&convergence_section(a, &out.join("convergence"))?);
+        }
     }
     if a.scheme == Scheme::Both {
         report.push_str(SCHEMES_NOTE);
@@ -175,7 +188,7 @@ fn run_speeds(
             overrides.push("domain.dimension=3".to_string());
             overrides.push("discretization.spacing=0.4e-3".to_string());
         } else if a.fine {
-            overrides.push("discretization.spacing=0.1e-3".to_string());
+            overrides.extend(scheme.fine.iter().map(|s| s.to_string()));
         }
         overrides.extend(a.set.iter().cloned());
         let case = embedded_case(&name, &overrides)?;
@@ -193,6 +206,88 @@ fn run_speeds(
         runs.push((format!("{rpm:.0} rpm"), r));
     }
     Ok(runs)
+}
+
+/// The convergence table of `reproduce --fine`: the paper's pair at 240 rpm over 0-10 us with the recommended
+/// scheme and graded gear surfaces of each of [`CONVERGENCE_SURFACE_SPACINGS`]; peak contact force, peak
+/// contact pressure against Hertz, peak root stress, and the observed order of convergence.
+fn convergence_section(a: &ReproduceArgs, out: &std::path::Path) -> AppResult<String> {
+    let mut rows = Vec::new();
+    for surface in CONVERGENCE_SURFACE_SPACINGS {
+        let name = format!("surface-{:.0}um", surface * 1e6);
+        let mut overrides: Vec<String> = RECOMMENDED
+            .overrides
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        overrides.push(format!("discretization.surface_spacing={surface:e}"));
+        overrides.push("solver.end_time=10e-6".to_string());
+        overrides.push("output.profile_times=[]".to_string());
+        overrides.extend(a.set.iter().cloned());
+        let case = embedded_case("paper-240rpm", &overrides)?;
+        let dir = out.join(&name);
+        println!("running {name} (convergence, 240 rpm, 0-10 us) ...");
+        let opts = RunOptions {
+            out_dir: dir.clone(),
+            force: a.force,
+            progress: true,
+            figures: false,
+            command_line: command_line(),
+        };
+        let r = run_case(&case, &opts)?;
+        print_result_line(&dir, &r.summary);
+        let material = case
+            .gear_pair
+            .as_ref()
+            .and_then(|g| case.material(&g.material))
+            .map(|m| m.elastic());
+        let hertz = material.map(|m| {
+            hertz_deviation(
+                &r.history.column("contact_force_n").unwrap_or_default(),
+                &r.history
+                    .column("max_contact_pressure_pa")
+                    .unwrap_or_default(),
+                r.summary["gear_pair"]["reduced_radius_m"]
+                    .as_f64()
+                    .unwrap_or(f64::NAN),
+                &m,
+            )
+            .0
+        });
+        let peak = |key: &str| r.summary[key].as_f64().unwrap_or(f64::NAN);
+        rows.push((
+            surface,
+            r.summary["particles"].clone(),
+            r.summary["steps"].clone(),
+            peak("peak_contact_force_n"),
+            peak("peak_contact_pressure_pa"),
+            hertz,
+            peak("peak_root_stress_pa"),
+        ));
+    }
+    let mut s = String::from(
+        "\n### Convergence with the surface spacing (240 rpm, 0-10 us, graded gear surfaces)\n\n| surface spacing \
+         [um] | particles | steps | peak contact force [N/m] | peak contact pressure [MPa] | largest deviation from \
+         Hertz (rows above half the peak force) | peak root stress [MPa] |\n|---|---|---|---|---|---|---|\n",
+    );
+    for (surface, n, steps, force, pressure, hertz, root) in &rows {
+        let _ = writeln!(
+            s,
+            "| {:.0} | {n} | {steps} | {force:.0} | {:.1} | {} | {:.2} |",
+            surface * 1e6,
+            pressure * 1e-6,
+            percent(*hertz),
+            root * 1e-6
+        );
+    }
+    let order = |f: &dyn Fn(usize) -> f64| ((f(1) - f(0)) / (f(2) - f(1))).abs().log2();
+    let _ = writeln!(
+        s,
+        "\nObserved order of convergence (spacings halved): peak contact force {:.2}, peak root stress {:.2}.",
+        order(&|k| rows[k].3),
+        order(&|k| rows[k].6)
+    );
+    Ok(s)
 }
 
 /// One scheme's section of report.md: title, where its files are, the table.

@@ -679,6 +679,10 @@ impl<K: Kernel, const D: usize> Simulation<D> for TotalLagrangianSolver<K, D> {
     fn radii(&self) -> &KernelRadii {
         TotalLagrangianSolver::radii(self)
     }
+
+    fn smoothing_lengths(&self) -> Option<&[Real]> {
+        (self.smoothing_min < self.radii.h).then_some(&self.smoothing[..])
+    }
     fn time(&self) -> Real {
         TotalLagrangianSolver::time(self)
     }

@@ -1,0 +1,94 @@
+//! Graded gear surfaces (`discretization.surface_spacing` below `spacing`): the contact pressure against Hertz
+//! in the gear case, the flank maximum following the contact, and convergence with the surface spacing.
+
+use gearsph::case::Case;
+use gearsph::gear_stress::hertz_deviation;
+use gearsph::run::{run_case, RunOptions, RunResult};
+use sph::ElasticMaterial;
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("gearsph-graded-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// The paper's pair at 240 rpm, the recommended scheme, graded surfaces of `surface` spacing, up to `end`.
+fn run(name: &str, surface: f64, end: f64, extra: &[String]) -> RunResult {
+    let mut o = vec![
+        "solver.scheme=\"recommended\"".to_string(),
+        "gear_pair.driver.speed_rpm=240".to_string(),
+        format!("discretization.surface_spacing={surface:e}"),
+        format!("solver.end_time={end:e}"),
+        "output.profile_times=[]".to_string(),
+        "output.snapshot_interval=1.0".to_string(),
+    ];
+    o.extend(extra.iter().cloned());
+    let case = Case::from_toml("", name, &o).unwrap();
+    let dir = temp_dir(name);
+    let r = run_case(&case, &RunOptions::new(&dir)).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    r
+}
+
+/// [`hertz_deviation`] of a run of the default (steel) gears.
+fn hertz(r: &RunResult) -> (f64, usize) {
+    hertz_deviation(
+        &r.history.column("contact_force_n").unwrap(),
+        &r.history.column("max_contact_pressure_pa").unwrap(),
+        r.summary["gear_pair"]["reduced_radius_m"].as_f64().unwrap(),
+        &ElasticMaterial::STEEL,
+    )
+}
+
+/// CI size: surface spacing 40 um, the first 3 us (the force rises through half its peak from 1.5 us). Measured:
+/// within 14.0% (0.86-0.88 p0); at 20 um over 10 us within 8.7% (the ignored test below).
+#[test]
+fn contact_pressure_follows_hertz_in_the_gear_case() {
+    let r = run("hertz40", 40e-6, 3e-6, &[]);
+    let (worst, rows) = hertz(&r);
+    println!("surface spacing 40 um, 0-3 us: max contact pressure within {:.2}% of Hertz over {rows} rows", 100.0 * worst);
+    assert!(rows > 20, "{rows}");
+    assert!(worst < 0.15, "{worst}");
+}
+
+/// The done-when of the graded surfaces: 20 um, 0-10 us, every row above half the peak force within 10% of
+/// Hertz. Measured: 8.7%, 11375 steps of 17398 particles.
+#[test]
+#[ignore = "about 2.5 minutes on 2 cores; run with --ignored"]
+fn contact_pressure_within_10_percent_of_hertz_at_20_um() {
+    let r = run("hertz20", 20e-6, 10e-6, &[]);
+    let (worst, rows) = hertz(&r);
+    println!(
+        "surface spacing 20 um, 0-10 us: within {:.2}% of Hertz over {rows} rows",
+        100.0 * worst
+    );
+    assert!(rows > 100, "{rows}");
+    assert!(worst < 0.10, "{worst}");
+}
+
+/// Surface spacings 80, 40 and 20 um, 0-10 us: the peak contact force and the peak root stress, their changes
+/// and the observed order of convergence; between 40 and 20 um the force within 3% and the root stress within
+/// 5%.
+#[test]
+#[ignore = "about 3.5 minutes on 2 cores; run with --ignored"]
+fn peak_force_and_root_stress_converge_with_the_surface_spacing() {
+    let peaks: Vec<(f64, f64, f64)> = [80e-6, 40e-6, 20e-6]
+        .iter()
+        .map(|&s| {
+            let r = run(&format!("conv{}", (s * 1e6) as u32), s, 10e-6, &[]);
+            let f = r.summary["peak_contact_force_n"].as_f64().unwrap();
+            let root = r.summary["peak_root_stress_pa"].as_f64().unwrap();
+            println!("surface spacing {:.0} um: peak contact force {f:.0} N/m, peak root stress {:.2} MPa", s * 1e6, root / 1e6);
+            (s, f, root)
+        })
+        .collect();
+    let order = |a: f64, b: f64, c: f64| ((b - a) / (c - b)).abs().log2();
+    let (f, root): (Vec<f64>, Vec<f64>) = peaks.iter().map(|p| (p.1, p.2)).unzip();
+    println!(
+        "observed order: contact force {:.2}, root stress {:.2}",
+        order(f[0], f[1], f[2]),
+        order(root[0], root[1], root[2])
+    );
+    assert!((f[2] / f[1] - 1.0).abs() < 0.03, "{f:?}");
+    assert!((root[2] / root[1] - 1.0).abs() < 0.05, "{root:?}");
+}
