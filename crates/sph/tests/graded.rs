@@ -82,12 +82,11 @@ fn graded_particles_reproduce_affine_motion_exactly() {
 
 /// A uniform stress state in a block with a grading from dx to dx/4: the block is stretched affinely, its
 /// frame (two supports of the coarse particles deep: the particles next to it see full supports) is held there, and the inside is let go. Over the time a
-/// wave takes to cross the block 4 times, the stress of every free particle stays close to the exact one.
+/// wave takes to cross the block 4 times, the stress of every free particle stays within 1% of the exact one.
 ///
-/// Measured: 3.9% at grading 1.2 (2.4% at 1.1, 4.9% at 1.3), the largest in the graded columns, where the
-/// neighbouring columns' particles do not line up and the symmetric force of a uniform stress no longer cancels
-/// (the zeroth-order residual `sum_j V_j (B_i + B_j)^T g_ij`). The target of 1% is not met
-/// (docs/validation.md, "Graded particles"); the bound here guards the measured level.
+/// Measured: 1.0e-11 with the consistency correction ([`sph::total_lagrangian::consistency`]); without it 3.9%
+/// at grading 1.2 (2.4% at 1.1, 4.9% at 1.3), the largest in the graded columns, where the neighbouring columns'
+/// particles do not line up.
 #[test]
 fn uniform_stress_stays_uniform_across_a_grading() {
     let mut columns = vec![DX; 10];
@@ -102,30 +101,20 @@ fn uniform_stress_stays_uniform_across_a_grading() {
     let width: f64 = columns.iter().sum();
     let crossing = width / 5936.0;
     let mut worst: f64 = 0.0;
-    let mut at = (0, 0.0);
     while solver.time() < 4.0 * crossing {
         solver.step().unwrap();
         for (i, s) in solver.particles().stress.iter().enumerate() {
             if !solver.particles().fixed[i] {
-                let e = (s - exact).norm() / exact.norm();
-                if e > worst {
-                    worst = e;
-                    at = (i, solver.time());
-                }
+                worst = worst.max((s - exact).norm() / exact.norm());
             }
         }
     }
-    println!(
-        "worst at {:?} t = {:.3e} (crossing {crossing:.3e})",
-        solver.reference_positions()[at.0] / DX,
-        at.1
-    );
     println!(
         "uniform stress across a grading dx -> dx/4: {} particles, {} steps, largest deviation {worst:.3e}",
         solver.particles().len(),
         solver.step_count()
     );
-    assert!(worst < 0.05, "largest deviation of the stress {worst:.4}");
+    assert!(worst < 0.01, "largest deviation of the stress {worst:.4}");
 }
 
 /// The velocity history of a bar wave at a probe in the coarse part of a bar: `columns` as in [`strip`], a
@@ -213,4 +202,68 @@ fn a_bar_wave_crosses_a_grading_with_little_reflection() {
         "reflection {:.4}",
         reflected / amplitude
     );
+}
+
+/// [`strip`] turned a quarter: rows graded in y from `y = 0` upwards, the last row at the top.
+fn rows(rows: &[f64], width: f64) -> (Vec<Vector<2>>, Vec<f64>, Vec<f64>) {
+    let (x, v, s) = strip(rows, width);
+    (
+        x.iter().map(|p| Vector::<2>::new(p[1], p[0])).collect(),
+        v,
+        s,
+    )
+}
+
+/// A uniaxial stress parallel to a free face, with the particles graded towards that face as at a gear flank
+/// (dx at the bottom, dx/4 in the top rows): the face is traction free, so the uniform stress is an
+/// equilibrium. The block is stretched by the exact strain of uniaxial plane-strain stress, its sides and bottom
+/// (two coarse supports deep) are held, and over 4 wave crossings every free particle's stress, the graded rows
+/// at the free face included, stays within 1% of the exact one. Measured: 0.31% (2.1% without the consistency
+/// correction, which leaves the rows within two supports of the face as they are).
+#[test]
+fn uniaxial_stress_along_a_graded_free_face_stays_uniform() {
+    let mut layers = vec![DX; 12];
+    layers.extend(graded_spacings(0.25 * DX, 1.2).iter().rev());
+    layers.extend(vec![0.25 * DX; 8]);
+    let width = 24.0 * DX;
+    let height: f64 = layers.iter().sum();
+    let hold = 5.0 * DX;
+    let (x, volumes, spacings) = rows(&layers, width);
+    let mut body = steel_body("b", x, DX * DX, Vector::<2>::zeros());
+    body.fixed = body
+        .positions
+        .iter()
+        .map(|p| p[0] < hold || p[0] > width - hold || p[1] < hold)
+        .collect();
+    body.particle_volumes = volumes;
+    body.particle_spacings = spacings;
+    let mut solver = Tl::new(SolverSettings::paper(DX), vec![body], TlSettings::default()).unwrap();
+    let nu = 0.3;
+    let strain = Matrix::<2>::new(1e-3, 0.0, 0.0, -nu / (1.0 - nu) * 1e-3);
+    solver.prescribe_positions(|x| x + strain * x);
+    let exact = 206e9 / (1.0 - nu * nu) * 1e-3;
+    let crossing = width / 5936.0;
+    let (mut worst, mut at) = (0.0_f64, Vector::<2>::zeros());
+    while solver.time() < 4.0 * crossing {
+        solver.step().unwrap();
+        let p = solver.particles();
+        for i in 0..p.len() {
+            if !p.fixed[i] {
+                let e = (p.stress[i] - Matrix::<2>::new(exact, 0.0, 0.0, 0.0)).norm() / exact;
+                if e > worst {
+                    worst = e;
+                    at = solver.reference_positions()[i];
+                }
+            }
+        }
+    }
+    println!(
+        "uniaxial stress along a graded free face: {} particles, {} steps, largest deviation {worst:.3e} at \
+         {:.3?} dx (height {:.2} dx)",
+        solver.particles().len(),
+        solver.step_count(),
+        at / DX,
+        height / DX
+    );
+    assert!(worst < 0.01, "largest deviation of the stress {worst:.4}");
 }

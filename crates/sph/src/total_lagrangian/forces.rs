@@ -39,6 +39,8 @@ pub struct TlForceInputs<'a, const D: usize> {
     pub sound_speed: &'a [Real],
     /// Smoothing length h of each particle, m; a pair's is the mean `h_ij = (h_i + h_j) / 2`.
     pub smoothing: &'a [Real],
+    /// The zeroth-order consistency vectors of a graded model ([`super::consistency`]), if any.
+    pub consistency: Option<&'a [Vector<D>]>,
     /// The hourglass moments of this configuration, if the control is on.
     pub hourglass: Option<&'a HourglassMoments<D>>,
 }
@@ -66,6 +68,9 @@ pub fn internal_acceleration_of<K: Kernel, const D: usize>(
     let mut force = inp
         .hourglass
         .map_or(Vector::<D>::zeros(), |hg| hg.own_force(i));
+    if let Some(c) = inp.consistency {
+        force -= pb_i * c[i];
+    }
     for p in pairs.of(i) {
         let j = p.j as usize;
         let v0_j = inp.volume0[j];

@@ -20,6 +20,7 @@
 //! The TL solver has no interaction between bodies besides the penalty contact.
 
 pub mod checkpoint;
+pub mod consistency;
 pub mod deformation;
 pub mod forces;
 pub mod hourglass;
@@ -102,6 +103,8 @@ pub struct TotalLagrangianSolver<K: Kernel, const D: usize> {
     smoothing: Vec<Real>,
     /// The smallest smoothing length, m: it sets the time step and the per-step displacement limit.
     smoothing_min: Real,
+    /// The zeroth-order consistency vectors of graded models ([`consistency`]); empty for uniform ones.
+    consistency: Vec<Vector<D>>,
     pairs: ReferencePairs<D>,
     correction: Vec<Matrix<D>>,
     gradient_sum: Vec<Vector<D>>,
@@ -142,6 +145,14 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             })
             .collect();
         let graded = given_spacing.iter().any(|&s| s != dx);
+        // The surface flags given; the lattice-based detection of the updated-Lagrangian set-up does not hold
+        // for graded particles (the consistency correction finds the rest by its kernel-gradient indicator).
+        let given_surface: Vec<bool> = bodies
+            .iter()
+            .flat_map(|b| {
+                (0..b.positions.len()).map(|k| b.surface.get(k).copied().unwrap_or(false))
+            })
+            .collect();
         if graded && bodies.len() > 1 && matches!(tl.contact, TlContact::Penalty(_)) {
             return Err(SphError::InvalidSetup(
                 "graded particles need the surface contact between bodies (the particle-pair penalty contact \
@@ -185,6 +196,16 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         let pairs = ReferencePairs::build::<K>(&reference, &particles.body, &volume0, &smoothing);
         let correction = reference_corrections(&reference, &volume0, &pairs);
         let gradient_sum = corrected_gradient_sums(&volume0, &pairs, &correction);
+        let consistency = if graded {
+            let on_surface: Vec<bool> = particles
+                .original_index
+                .iter()
+                .map(|&o| given_surface[o as usize])
+                .collect();
+            consistency::consistency_vectors(&volume0, &smoothing, &pairs, &correction, &on_surface)
+        } else {
+            Vec::new()
+        };
         let modulus = |b: &BodyInfo| b.material.density * b.sound_speed * b.sound_speed;
         let contact = match tl.contact {
             TlContact::Penalty(p) => {
@@ -242,6 +263,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             volume0,
             smoothing,
             smoothing_min,
+            consistency,
             pairs,
             correction,
             gradient_sum,
@@ -454,6 +476,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             body: &p.body,
             sound_speed: &self.sound_speed,
             smoothing: &self.smoothing,
+            consistency: (!self.consistency.is_empty()).then_some(&self.consistency[..]),
             hourglass: (self.tl.hourglass > 0.0).then_some(&moments),
         };
         let settings = TlForceSettings {
