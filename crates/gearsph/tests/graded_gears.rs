@@ -92,3 +92,35 @@ fn peak_force_and_root_stress_converge_with_the_surface_spacing() {
     assert!((f[2] / f[1] - 1.0).abs() < 0.03, "{f:?}");
     assert!((root[2] / root[1] - 1.0).abs() < 0.05, "{root:?}");
 }
+
+/// The first contact at roll angles 12 and 28 deg (contact radii 86.3 and 82.4 mm on the driven gear), graded
+/// surfaces of 40 um: the maximum of the driven flank's von Mises profile at 10 us lies within 0.25 module of
+/// the contact point. (At 28 deg the contact force is down to 15% of its peak by 10 us; a profile interpolated
+/// with the coarse spacing's kernel, 0.1 mm inside, misses the contact stress there, and the root's bending
+/// stress wins, 0.6 module below.)
+#[test]
+fn flank_maximum_follows_the_contact_with_graded_surfaces() {
+    let module = 4e-3;
+    for contact in ["12.0", "28.0"] {
+        let r = run(
+            &format!("follow{contact}"),
+            40e-6,
+            10e-6,
+            &[
+                format!("gear_pair.contact={contact}"),
+                "output.profile_times=[10e-6]".to_string(),
+            ],
+        );
+        let at = r.summary["gear_pair"]["contact_radius_driven_m"]
+            .as_f64()
+            .unwrap();
+        let max = r.summary["profiles"][0]["max_radius_m"].as_f64().unwrap();
+        println!(
+            "contact at {contact} deg: first contact at r = {:.3} mm, flank maximum at {:.3} mm ({:+.4} module)",
+            at * 1e3,
+            max * 1e3,
+            (max - at) / module
+        );
+        assert!((max - at).abs() < 0.25 * module, "{contact}: {max} vs {at}");
+    }
+}
