@@ -1,8 +1,24 @@
-//! Writing the run's files: atomic writes, CSV tables, the output directory.
+//! Writing the run's files: atomic writes, CSV tables, the output directory and the names of its files.
 
 use crate::{AppError, AppResult};
+use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::path::Path;
+
+/// Name of the checkpoint file in the output directory.
+pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
+
+/// File name of the tooth profile at time `t`: `profile_<t in us>us.csv`.
+pub fn profile_file_name(t: f64) -> String {
+    format!("profile_{}us.csv", format_us(t))
+}
+
+/// A time in microseconds for file names: `10`, `2.5`.
+pub fn format_us(t: f64) -> String {
+    let us = (t * 1e6 * 1000.0).round() / 1000.0;
+    let s = format!("{us}");
+    s.trim_end_matches(".0").to_string()
+}
 
 /// Writes `bytes` to `path` atomically: into `<path>.tmp` first, then renamed, so that a killed process never
 /// leaves a truncated file behind.
@@ -19,7 +35,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> AppResult<()> {
 }
 
 /// A table with named columns, written as CSV.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct Table {
     /// Column names.
     pub columns: Vec<String>,

@@ -1,7 +1,8 @@
 //! Figures and reports: the paper's Figs. 7-10 for one run, and the three-speed study of `gearsph reproduce`.
 
 use crate::figures::{plot_lines, render_panels, Colormap, FieldImage, LinePlot, Series};
-use crate::run::{format_us, FieldFrame, Profile, RunResult};
+use crate::output::format_us;
+use crate::record::{FieldFrame, Profile, RunResult};
 use crate::AppResult;
 use std::path::Path;
 

@@ -1,30 +1,30 @@
-//! The run loop: builds the model, steps the solver, writes history, probes, snapshots, tooth profiles,
-//! the summary and the figures (DESIGN.md, "Outputs").
+//! The run loop: builds the model, steps the solver, has the outputs recorded ([`crate::record`]) and written,
+//! and writes checkpoints, the summary and the figures (docs/case-files.md, "Outputs").
 
 use crate::case::{Case, Dimension, Formulation, KernelChoice};
-use crate::checkpoint::{self as ckpt, Provenance, Segment};
-use crate::gear_stress::{contact_curvature, fillet_storage, root_stress, GEAR_NAMES};
-use crate::model::{self, GearModel, Model};
-use crate::output::{prepare_dir, write_atomic, Table};
-use crate::vtk::{write_pvd, write_vtu, Field, FieldData};
+use crate::checkpoint as ckpt;
+use crate::failure::{
+    interpenetration, solver_failure, surface_interpenetration, Failure, INTERPENETRATION_SPACINGS,
+};
+use crate::gear_stress::{contact_curvature, fillet_storage, GEAR_NAMES};
+use crate::model::{self, Model};
+use crate::output::{prepare_dir, profile_file_name, write_atomic, Table, CHECKPOINT_FILE};
+use crate::provenance::{unix_seconds, utc_string, write_case_toml, Provenance, Segment};
+use crate::record::{history_columns, pad3, probe_columns, Peak, Recorder, RunState};
 use crate::{AppError, AppResult};
 use serde_json::json;
 use sph::checkpoint::{CheckpointError, SolverCheckpoint};
-use sph::diagnostics::{body_stats, contact_width, min_interbody_distance, von_mises_field};
-use sph::interpolate::interpolate;
-use sph::neighbours::CellGrid;
+use sph::diagnostics::{contact_width, min_interbody_distance};
 use sph::particles::Particles;
 use sph::total_lagrangian::checkpoint::TlCheckpoint;
 use sph::total_lagrangian::TotalLagrangianSolver;
-use sph::{CubicSpline, Kernel, Simulation, Solver, SphError, Vector, WendlandC2};
+use sph::{CubicSpline, Kernel, Simulation, Solver, SphError, WendlandC2};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
-/// Particles of different bodies closer than this many spacings mean that the bodies interpenetrate: the run
-/// stops as failed. Touching bodies sampled on lattices are one spacing apart.
-pub const INTERPENETRATION_SPACINGS: f64 = 0.5;
+pub use crate::record::{FieldFrame, Profile, RunResult};
 
 /// Distance up to which `min_body_distance_m` of history.csv is looked for, in spacings (the value written
 /// when no pair of particles of different bodies is closer).
@@ -42,9 +42,6 @@ const LAST_GOOD_EVERY_STEPS: u64 = 100;
 
 /// Slack of the output-time comparisons, s: an output is due at the first step at or after its time.
 const TIME_SLACK: f64 = 1e-15;
-
-/// Name of the checkpoint file in the output directory.
-pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
 
 /// How to run a case.
 #[derive(Debug, Clone)]
@@ -112,47 +109,6 @@ pub enum Fault {
         /// Displacement, m.
         by: [f64; 3],
     },
-}
-
-/// The state of a 2D run at one time, kept for figures.
-#[derive(Debug, Clone)]
-pub struct FieldFrame {
-    /// Simulated time, s.
-    pub time: f64,
-    /// Particle positions, m.
-    pub positions: Vec<[f64; 2]>,
-    /// von Mises stress, Pa.
-    pub von_mises: Vec<f64>,
-    /// sigma_xx, Pa.
-    pub sigma_xx: Vec<f64>,
-}
-
-/// Stress along the driven tooth's flank at one time.
-#[derive(Debug, Clone)]
-pub struct Profile {
-    /// The requested profile time (output.profile_times), s.
-    pub time: f64,
-    /// The simulated time of the step it was taken at (the first at or after `time`), s.
-    pub sampled_time: f64,
-    /// Columns `radius_m, arc_length_m, von_mises_pa, sigma_xx_pa, sigma_normal_pa, sigma_tangential_pa`.
-    pub table: Table,
-}
-
-/// What a run produced, for callers that post-process several runs (`reproduce`).
-#[derive(Debug, Clone)]
-pub struct RunResult {
-    /// history.csv as a table.
-    pub history: Table,
-    /// Tooth profiles at the profile times.
-    pub profiles: Vec<Profile>,
-    /// Field snapshots (2D runs).
-    pub frames: Vec<FieldFrame>,
-    /// summary.json.
-    pub summary: serde_json::Value,
-    /// Working pitch radius of the driven gear, m (gear cases).
-    pub driven_pitch_radius: Option<f64>,
-    /// Particle spacing, m.
-    pub spacing: f64,
 }
 
 /// Runs a case.
@@ -414,299 +370,6 @@ fn human_duration(seconds: f64) -> String {
     }
 }
 
-/// What a run has recorded so far (saved in checkpoints).
-#[derive(Debug, Clone)]
-pub(crate) struct Recorder<const D: usize> {
-    pub(crate) history: Table,
-    pub(crate) probes: Table,
-    pub(crate) pvd: Vec<(f64, String)>,
-    pub(crate) frames: Vec<FieldFrame>,
-    pub(crate) profiles: Vec<Profile>,
-    /// Peak von Mises stress: value (Pa), time (s), position (m).
-    pub(crate) peak: (f64, f64, Vector<D>),
-}
-
-/// Everything of a run besides the solver that determines its later outputs (saved in checkpoints).
-#[derive(Debug, Clone)]
-pub(crate) struct RunState<const D: usize> {
-    pub(crate) rec: Recorder<D>,
-    pub(crate) next_history: f64,
-    pub(crate) next_snapshot: f64,
-    /// Index of the next profile time in the sorted `output.profile_times`.
-    pub(crate) next_profile: usize,
-    pub(crate) next_checkpoint: f64,
-    pub(crate) checkpoint_interval: Option<f64>,
-    pub(crate) figures: bool,
-    pub(crate) provenance: Provenance,
-}
-
-fn history_columns(names: &[String], dim: usize, gears: bool) -> Vec<String> {
-    let mut c: Vec<String> = [
-        "time_s",
-        "max_von_mises_pa",
-        "max_sigma_xx_pa",
-        "min_sigma_xx_pa",
-        "kinetic_energy_j",
-        "strain_energy_j",
-        "contact_force_n",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    for n in names {
-        for q in [
-            "max_von_mises_pa",
-            "max_sigma_xx_pa",
-            "min_sigma_xx_pa",
-            "kinetic_energy_j",
-            "vx_m_s",
-            "vy_m_s",
-        ] {
-            c.push(format!("{n}.{q}"));
-        }
-        if dim == 3 {
-            c.push(format!("{n}.vz_m_s"));
-        }
-    }
-    c.extend([
-        "min_body_distance_m".to_string(),
-        "contact_width_m".to_string(),
-        "hourglass_energy_j".to_string(),
-        "max_contact_pressure_pa".to_string(),
-    ]);
-    if gears {
-        c.extend(GEAR_NAMES.iter().map(|g| format!("{g}.root_stress_pa")));
-    }
-    c
-}
-
-fn probe_columns(dim: usize) -> Vec<String> {
-    let mut c: Vec<&str> = vec![
-        "time_s",
-        "probe",
-        "sigma_xx_pa",
-        "sigma_yy_pa",
-        "sigma_zz_pa",
-        "sigma_xy_pa",
-    ];
-    if dim == 3 {
-        c.extend(["sigma_xz_pa", "sigma_yz_pa"]);
-    }
-    c.extend(["von_mises_pa", "vx_m_s", "vy_m_s"]);
-    if dim == 3 {
-        c.push("vz_m_s");
-    }
-    c.into_iter().map(String::from).collect()
-}
-
-impl<const D: usize> Recorder<D> {
-    /// Appends a history row (and the probe rows); `distance` and `width` are its columns
-    /// `min_body_distance_m` and `contact_width_m`, followed by `hourglass_energy_j`,
-    /// `max_contact_pressure_pa` and the root stress of each gear over its `fillets` (solver indices).
-    fn record_history(
-        &mut self,
-        solver: &impl Simulation<D>,
-        model: &Model<D>,
-        distance: f64,
-        width: f64,
-        fillets: &[Vec<usize>],
-    ) {
-        let stats = body_stats(solver);
-        let forces = solver.contact_forces();
-        let mut row = vec![solver.time()];
-        let max_vm = stats.iter().map(|b| b.max_von_mises).fold(0.0, f64::max);
-        row.push(max_vm);
-        row.push(
-            stats
-                .iter()
-                .map(|b| b.max_sigma_xx)
-                .fold(f64::NEG_INFINITY, f64::max),
-        );
-        row.push(
-            stats
-                .iter()
-                .map(|b| b.min_sigma_xx)
-                .fold(f64::INFINITY, f64::min),
-        );
-        row.push(stats.iter().map(|b| b.kinetic_energy).sum());
-        row.push(stats.iter().map(|b| b.strain_energy).sum());
-        // Equal and opposite forces act on the bodies in contact: half the sum of magnitudes.
-        row.push(0.5 * forces.iter().map(|f| f.norm()).sum::<f64>());
-        for b in &stats {
-            row.extend([
-                b.max_von_mises,
-                b.max_sigma_xx,
-                b.min_sigma_xx,
-                b.kinetic_energy,
-            ]);
-            let v = b.com_velocity();
-            row.extend(v.iter().copied());
-        }
-        row.extend([
-            distance,
-            width,
-            solver.hourglass_energy(),
-            solver.max_contact_pressure(),
-        ]);
-        row.extend(fillets.iter().map(|f| root_stress(solver, f)));
-        for b in &stats {
-            if b.max_von_mises > self.peak.0 {
-                self.peak = (b.max_von_mises, solver.time(), b.max_von_mises_position);
-            }
-        }
-        self.history.rows.push(row);
-        if model.probes.is_empty() {
-            return;
-        }
-        let points: Vec<Vector<D>> = model.probes.iter().map(|p| p.1).collect();
-        for (k, s) in interpolate(solver, &points, None).into_iter().enumerate() {
-            let mut r = vec![solver.time(), k as f64];
-            match s {
-                Some(s) => {
-                    let st = s.stress;
-                    r.extend([
-                        st[(0, 0)],
-                        st[(1, 1)],
-                        if D == 3 { st[(2, 2)] } else { s.stress_zz },
-                        st[(0, 1)],
-                    ]);
-                    if D == 3 {
-                        r.extend([st[(0, 2)], st[(1, 2)]]);
-                    }
-                    r.push(s.von_mises);
-                    r.extend(s.velocity.iter().copied());
-                }
-                None => r.extend(std::iter::repeat_n(f64::NAN, self.probes.columns.len() - 2)),
-            }
-            self.probes.rows.push(r);
-        }
-    }
-
-    fn write_snapshot(&mut self, solver: &impl Simulation<D>, dir: &Path) -> AppResult<()> {
-        let p = solver.particles();
-        let n = p.len();
-        let points: Vec<[f64; 3]> = p.position.iter().map(pad3).collect();
-        let velocity: Vec<f64> = p.velocity.iter().flat_map(pad3).collect();
-        let mut stress = Vec::with_capacity(9 * n);
-        for i in 0..n {
-            let s = &p.stress[i];
-            for r in 0..3 {
-                for c in 0..3 {
-                    stress.push(if r < D && c < D {
-                        s[(r, c)]
-                    } else if r == 2 && c == 2 {
-                        p.stress_zz[i]
-                    } else {
-                        0.0
-                    });
-                }
-            }
-        }
-        let vm = von_mises_field(solver);
-        let body: Vec<i32> = p.body.iter().map(|&b| b as i32).collect();
-        let fixed: Vec<u8> = p.fixed.iter().map(|&f| f as u8).collect();
-        let name = format!("snapshots/snapshot_{:04}.vtu", self.pvd.len());
-        write_vtu(
-            &dir.join(&name),
-            &points,
-            &[
-                Field {
-                    name: "velocity",
-                    components: 3,
-                    data: FieldData::F64(&velocity),
-                },
-                Field {
-                    name: "stress",
-                    components: 9,
-                    data: FieldData::F64(&stress),
-                },
-                Field {
-                    name: "von_mises",
-                    components: 1,
-                    data: FieldData::F64(&vm),
-                },
-                Field {
-                    name: "density",
-                    components: 1,
-                    data: FieldData::F64(&p.density),
-                },
-                Field {
-                    name: "body",
-                    components: 1,
-                    data: FieldData::I32(&body),
-                },
-                Field {
-                    name: "fixed",
-                    components: 1,
-                    data: FieldData::U8(&fixed),
-                },
-            ],
-        )?;
-        self.pvd.push((solver.time(), name));
-        write_pvd(&dir.join("snapshots.pvd"), &self.pvd)?;
-        if D == 2 {
-            self.frames.push(FieldFrame {
-                time: solver.time(),
-                positions: p.position.iter().map(|x| [x[0], x[1]]).collect(),
-                von_mises: vm,
-                sigma_xx: p.stress.iter().map(|s| s[(0, 0)]).collect(),
-            });
-        }
-        Ok(())
-    }
-
-    fn record_profile(&mut self, solver: &impl Simulation<D>, gear: &GearModel, requested: f64) {
-        let points: Vec<Vector<D>> = gear
-            .driven_flank
-            .iter()
-            .map(|f| Vector::<D>::from_fn(|k, _| if k < 2 { f.point[k] } else { 0.0 }))
-            .collect();
-        let mut table = Table::new(
-            [
-                "radius_m",
-                "arc_length_m",
-                "von_mises_pa",
-                "sigma_xx_pa",
-                "sigma_normal_pa",
-                "sigma_tangential_pa",
-            ]
-            .iter()
-            .map(|s| s.to_string())
-            .collect(),
-        );
-        for (f, s) in gear
-            .driven_flank
-            .iter()
-            .zip(interpolate(solver, &points, Some(1)))
-        {
-            let Some(s) = s else { continue };
-            let n = Vector::<D>::from_fn(|k, _| if k < 2 { f.normal[k] } else { 0.0 });
-            let t = Vector::<D>::from_fn(|k, _| if k < 2 { f.tangent[k] } else { 0.0 });
-            table.rows.push(vec![
-                f.radius,
-                f.arc_length,
-                s.von_mises,
-                s.stress[(0, 0)],
-                n.dot(&(s.stress * n)),
-                t.dot(&(s.stress * t)),
-            ]);
-        }
-        self.profiles.push(Profile {
-            time: requested,
-            sampled_time: solver.time(),
-            table,
-        });
-    }
-}
-
-fn pad3<const D: usize>(x: &Vector<D>) -> [f64; 3] {
-    let mut p = [0.0; 3];
-    for (k, c) in x.iter().take(3).enumerate() {
-        p[k] = *c;
-    }
-    p
-}
-
 /// How a run loop ended.
 enum Outcome {
     /// The end time was reached.
@@ -715,17 +378,6 @@ enum Outcome {
     Interrupted,
     /// The simulation failed.
     Failed(Failure),
-}
-
-/// A failed run: what, where and when.
-struct Failure {
-    /// One sentence naming the failure, the particle and body, the step and the time.
-    message: String,
-    /// The same for summary.json.
-    details: serde_json::Value,
-    /// The solver's state is not usable (a step failed half-way): the last good state, after this many steps,
-    /// is recomputed from the last in-memory copy.
-    recompute_to: Option<u64>,
 }
 
 fn run_model<S: RunSolver<D>, const D: usize>(
@@ -766,7 +418,7 @@ fn run_model<S: RunSolver<D>, const D: usize>(
                     pvd: Vec::new(),
                     frames: Vec::new(),
                     profiles: Vec::new(),
-                    peak: (0.0, 0.0, Vector::<D>::zeros()),
+                    peak: Peak::none(),
                 },
                 next_history: 0.0,
                 next_snapshot: 0.0,
@@ -786,7 +438,7 @@ fn run_model<S: RunSolver<D>, const D: usize>(
         Some(bytes) => {
             let path = dir.join(CHECKPOINT_FILE);
             let (mut state, saved) = ckpt::decode::<D>(bytes, &path, fingerprint, kernel_name)?;
-            let saved = S::state_from_bytes(saved).map_err(|e| {
+            let saved = S::state_from_bytes(&saved).map_err(|e| {
                 AppError::bad_input(format!("{}: {e}; rerun the case", path.display()))
             })?;
             solver
@@ -859,7 +511,7 @@ fn run_model<S: RunSolver<D>, const D: usize>(
             if t >= st.next_snapshot - TIME_SLACK {
                 st.rec.write_snapshot(&solver, dir)?;
                 st.next_snapshot += out.snapshot_interval;
-                write_tables(&st.rec, &model, dir)?;
+                st.rec.write_tables(&model, dir)?;
             }
             while st.next_profile < profile_times.len()
                 && t >= profile_times[st.next_profile] - TIME_SLACK
@@ -881,7 +533,7 @@ fn run_model<S: RunSolver<D>, const D: usize>(
                     st.next_checkpoint += iv;
                 }
                 write_checkpoint(&st, &segment, &solver, fingerprint, dir)?;
-                write_tables(&st.rec, &model, dir)?;
+                st.rec.write_tables(&model, dir)?;
             }
         }
         let stop = control
@@ -948,7 +600,7 @@ fn run_model<S: RunSolver<D>, const D: usize>(
     if !snapshot_is_current && failure_note.is_empty() && !matches!(outcome, Outcome::Completed) {
         st.rec.write_snapshot(&solver, dir)?;
     }
-    write_tables(&st.rec, &model, dir)?;
+    st.rec.write_tables(&model, dir)?;
     for p in &st.rec.profiles {
         write_atomic(
             &dir.join(profile_file_name(p.time)),
@@ -989,9 +641,9 @@ fn run_model<S: RunSolver<D>, const D: usize>(
         "simulated_time_s": solver.time(),
         "wall_time_s": wall,
         "particle_steps_per_second": n as f64 * steps as f64 / wall.max(1e-9),
-        "peak_von_mises_pa": st.rec.peak.0,
-        "peak_time_s": st.rec.peak.1,
-        "peak_position_m": pad3(&st.rec.peak.2),
+        "peak_von_mises_pa": st.rec.peak.value,
+        "peak_time_s": st.rec.peak.time,
+        "peak_position_m": pad3(&st.rec.peak.position),
         "bodies": model.bodies.iter().map(|b| json!({"name": b.name, "particles": b.positions.len(),
             "held": b.fixed.iter().filter(|&&f| f).count()})).collect::<Vec<_>>(),
         "snapshots": st.rec.pvd.len(),
@@ -1109,7 +761,7 @@ fn write_checkpoint<S: RunSolver<D>, const D: usize>(
     st: &RunState<D>,
     segment: &Instant,
     solver: &S,
-    fingerprint: u64,
+    fingerprint: u32,
     dir: &Path,
 ) -> AppResult<()> {
     let bytes = ckpt::encode(
@@ -1120,48 +772,6 @@ fn write_checkpoint<S: RunSolver<D>, const D: usize>(
         <S::Kernel as Kernel>::NAME,
     );
     write_atomic(&dir.join(CHECKPOINT_FILE), &bytes)
-}
-
-/// Writes history.csv and probes.csv as recorded so far.
-fn write_tables<const D: usize>(rec: &Recorder<D>, model: &Model<D>, dir: &Path) -> AppResult<()> {
-    write_atomic(&dir.join("history.csv"), rec.history.to_csv().as_bytes())?;
-    write_probes(&rec.probes, model, dir)
-}
-
-/// Writes case.toml: the resolved case under a header with the program version, the command line, the
-/// thread count, the start time, every resume, and (at the end) the end time and status.
-fn write_case_toml(dir: &Path, case: &Case, p: &Provenance, status: Option<&str>) -> AppResult<()> {
-    let mut header = format!(
-        "gearsph {} resolved case\ncommand: {}\nthreads: {}\nstarted: {}",
-        env!("CARGO_PKG_VERSION"),
-        one_line(&p.command_line),
-        p.threads,
-        utc_string(p.started_unix_s)
-    );
-    for s in &p.resumed {
-        header.push_str(&format!(
-            "\nresumed: {} (threads: {}) at {}, from t = {:e} s (step {})",
-            one_line(&s.command_line),
-            s.threads,
-            utc_string(s.started_unix_s),
-            s.from_time_s,
-            s.from_step
-        ));
-    }
-    if let Some(status) = status {
-        header.push_str(&format!(
-            "\nended: {} ({status})",
-            utc_string(unix_seconds())
-        ));
-    }
-    write_atomic(
-        &dir.join("case.toml"),
-        case.to_resolved_toml(&header).as_bytes(),
-    )
-}
-
-fn one_line(s: &str) -> String {
-    s.replace(['\n', '\r'], " ")
 }
 
 /// Before resuming in `dir`: removes temporary files of writes that a killed process did not finish, and
@@ -1217,212 +827,6 @@ fn recompute_last_good<S: RunSolver<D>, const D: usize>(
         solver.step().map_err(|e| e.to_string())?;
     }
     Ok(())
-}
-
-/// A failure reported by the solver; `good` is (steps, time) before the failing step.
-fn solver_failure(e: &SphError, good: (u64, f64), names: &[String]) -> Failure {
-    let body_name = |b: usize| names.get(b).cloned().unwrap_or_default();
-    let (kind, site) = match e {
-        SphError::NonFinite { site, .. } => ("non_finite", Some(site)),
-        SphError::MovedTooFar { site, .. } => ("moved_too_far", Some(site)),
-        SphError::SurfacePassedThrough { site, .. } => ("interpenetration", Some(site)),
-        SphError::TimeStepCollapsed { .. } => ("time_step_collapsed", None),
-        _ => ("solver_error", None),
-    };
-    let mut message = e.to_string();
-    let mut details = json!({
-        "kind": kind,
-        "message": e.to_string(),
-        "last_good_step": good.0,
-        "last_good_time_s": good.1,
-    });
-    if let Some(s) = site {
-        message.push_str(&format!(" (body {} is `{}`)", s.body, body_name(s.body)));
-        details["step"] = json!(s.step);
-        details["time_s"] = json!(s.time);
-        details["particle"] = json!(s.particle);
-        details["body"] = json!(s.body);
-        details["body_name"] = json!(body_name(s.body));
-        details["position_m"] = json!(s.position);
-    } else if let SphError::TimeStepCollapsed { step, time, .. } = e {
-        details["step"] = json!(step);
-        details["time_s"] = json!(time);
-    }
-    Failure {
-        message,
-        details,
-        recompute_to: Some(good.0),
-    }
-}
-
-/// An interpenetration failure at `particle` (solver index): `message`, and the details every failure has plus
-/// `extra`.
-fn interpenetration_failure<const D: usize>(
-    solver: &impl Simulation<D>,
-    names: &[String],
-    particle: usize,
-    message: String,
-    extra: serde_json::Value,
-) -> Failure {
-    let p = solver.particles();
-    let b = p.body[particle] as usize;
-    let mut details = json!({
-        "kind": "interpenetration",
-        "message": message,
-        "step": solver.step_count(),
-        "time_s": solver.time(),
-        "particle": p.original_index[particle],
-        "body": b,
-        "body_name": names.get(b).cloned().unwrap_or_default(),
-        "position_m": pad3(&p.position[particle]),
-    });
-    if let (Some(d), Some(e)) = (details.as_object_mut(), extra.as_object()) {
-        d.extend(e.clone());
-    }
-    Failure {
-        details,
-        message,
-        recompute_to: None,
-    }
-}
-
-/// The failure of a surface that penetrated another body's by `depth` at the surface point of `particle`.
-fn surface_interpenetration<const D: usize>(
-    solver: &impl Simulation<D>,
-    names: &[String],
-    dx: f64,
-    depth: f64,
-    particle: usize,
-) -> Failure {
-    let p = solver.particles();
-    let b = p.body[particle] as usize;
-    let name = names.get(b).cloned().unwrap_or_default();
-    let x = pad3(&p.position[particle]);
-    let message = format!(
-        "the surface of body `{name}` penetrates another body by {depth:.3e} m, more than \
-         {INTERPENETRATION_SPACINGS} dx = {:.3e} m, beside its particle {} at ({:.6e}, {:.6e}, {:.6e}) m, at step \
-         {}, t = {:.6e} s",
-        INTERPENETRATION_SPACINGS * dx,
-        p.original_index[particle],
-        x[0],
-        x[1],
-        x[2],
-        solver.step_count(),
-        solver.time()
-    );
-    interpenetration_failure(
-        solver,
-        names,
-        particle,
-        message,
-        json!({ "penetration_m": depth }),
-    )
-}
-
-/// The failure of bodies that interpenetrate: the closest pair of particles of different bodies.
-fn interpenetration<const D: usize>(
-    solver: &impl Simulation<D>,
-    names: &[String],
-    dx: f64,
-    search: f64,
-) -> Failure {
-    let p = solver.particles();
-    let grid = CellGrid::new(&p.position, search);
-    let mut best = (f64::INFINITY, 0, 0);
-    for i in 0..p.len() {
-        grid.for_each_within(&p.position, p.position[i], search, |j| {
-            let d = (p.position[j] - p.position[i]).norm();
-            if p.body[j] != p.body[i] && d < best.0 {
-                best = (d, i, j);
-            }
-        });
-    }
-    let (d, i, j) = best;
-    let (bi, bj) = (p.body[i] as usize, p.body[j] as usize);
-    let name = |b: usize| names.get(b).cloned().unwrap_or_default();
-    let x = pad3(&p.position[i]);
-    let message = format!(
-        "bodies `{}` and `{}` interpenetrate: particle {} of body {bi} at ({:.6e}, {:.6e}, {:.6e}) m and particle \
-         {} of body {bj} are {d:.3e} m apart, less than {INTERPENETRATION_SPACINGS} dx = {:.3e} m, at step {}, \
-         t = {:.6e} s",
-        name(bi),
-        name(bj),
-        p.original_index[i],
-        x[0],
-        x[1],
-        x[2],
-        p.original_index[j],
-        INTERPENETRATION_SPACINGS * dx,
-        solver.step_count(),
-        solver.time()
-    );
-    interpenetration_failure(
-        solver,
-        names,
-        i,
-        message,
-        json!({
-            "other_particle": p.original_index[j],
-            "other_body": bj,
-            "other_body_name": name(bj),
-            "distance_m": d,
-        }),
-    )
-}
-
-fn write_probes<const D: usize>(probes: &Table, model: &Model<D>, dir: &Path) -> AppResult<()> {
-    let mut s = probes.columns.join(",");
-    s.push('\n');
-    for r in &probes.rows {
-        let name = &model.probes[r[1] as usize].0;
-        let mut line = vec![format!("{:e}", r[0]), name.clone()];
-        line.extend(r[2..].iter().map(|v| format!("{v:e}")));
-        s.push_str(&line.join(","));
-        s.push('\n');
-    }
-    write_atomic(&dir.join("probes.csv"), s.as_bytes())
-}
-
-/// File name of the tooth profile at time `t`: `profile_<t in us>us.csv`.
-pub fn profile_file_name(t: f64) -> String {
-    format!("profile_{}us.csv", format_us(t))
-}
-
-/// A time in microseconds for file names: `10`, `2.5`.
-pub fn format_us(t: f64) -> String {
-    let us = (t * 1e6 * 1000.0).round() / 1000.0;
-    let s = format!("{us}");
-    s.trim_end_matches(".0").to_string()
-}
-
-/// A unix time as `YYYY-MM-DDTHH:MM:SSZ` (UTC).
-pub fn utc_string(unix_s: f64) -> String {
-    let secs = unix_s.floor() as i64;
-    let days = secs.div_euclid(86_400);
-    let rem = secs.rem_euclid(86_400);
-    // Civil date from days since 1970-01-01 (H. Hinnant, "chrono-Compatible Low-Level Date Algorithms").
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z.rem_euclid(146_097);
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let day = doy - (153 * mp + 2) / 5 + 1;
-    let month = if mp < 10 { mp + 3 } else { mp - 9 };
-    let year = yoe + era * 400 + i64::from(month <= 2);
-    format!(
-        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
-        rem / 3600,
-        rem % 3600 / 60,
-        rem % 60
-    )
-}
-
-fn unix_seconds() -> f64 {
-    std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_secs_f64())
-        .unwrap_or(0.0)
 }
 
 fn progress_bar(show: bool, _end: f64) -> Option<indicatif::ProgressBar> {

@@ -342,8 +342,8 @@ fn interrupted_and_resumed_run_matches_the_uninterrupted_one_bit_for_bit() {
         .position(|w| w == version)
         .unwrap();
     bytes[at] = if bytes[at] == b'9' { b'8' } else { b'9' };
-    let body = bytes.len() - 8;
-    let sum = sph::checkpoint::fnv1a64(&bytes[..body]).to_le_bytes();
+    let body = bytes.len() - 4;
+    let sum = crc32fast::hash(&bytes[..body]).to_le_bytes();
     bytes[body..].copy_from_slice(&sum);
     std::fs::write(changed.join("checkpoint.bin"), &bytes).unwrap();
     let err = resume_dir(&RunOptions::new(&changed), &RunControl::default()).unwrap_err();
@@ -371,6 +371,34 @@ fn interrupted_and_resumed_run_matches_the_uninterrupted_one_bit_for_bit() {
     for d in [whole, parts, killed] {
         let _ = std::fs::remove_dir_all(d);
     }
+}
+
+#[test]
+fn a_checkpoint_of_the_old_byte_format_is_refused_naming_the_format() {
+    let dir = temp_dir("old-format");
+    let stopping = RunControl {
+        stop_at_time: Some(0.2e-6),
+        ..RunControl::default()
+    };
+    let err = run_case_with(&blocks(&SMALL), &RunOptions::new(&dir), &stopping).unwrap_err();
+    assert_eq!(err.exit_code(), 130);
+    // Format 1, hand-written: the magic, the format as a little-endian u32, the program version after its
+    // u64 length, the case fingerprint, ...
+    let version = env!("CARGO_PKG_VERSION");
+    let mut old = b"GEARSPHK".to_vec();
+    old.extend(1u32.to_le_bytes());
+    old.extend((version.len() as u64).to_le_bytes());
+    old.extend(version.as_bytes());
+    old.extend([0u8; 64]);
+    std::fs::write(dir.join("checkpoint.bin"), &old).unwrap();
+    let err = resume_dir(&RunOptions::new(&dir), &RunControl::default()).unwrap_err();
+    assert_eq!(err.exit_code(), 2);
+    let message = err.to_string();
+    assert!(
+        message.contains("format version 1, this build reads format version 2"),
+        "{message}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

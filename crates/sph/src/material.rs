@@ -1,9 +1,10 @@
 //! Linear elastic material constants and the wave speeds derived from them.
 
 use crate::math::Real;
+use serde::{Deserialize, Serialize};
 
 /// How a 2D model treats the out-of-plane direction; 3D models use [`StressState::ThreeD`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum StressState {
     /// eps_zz = 0; sigma_zz = lambda tr(eps) is carried (von Mises uses it).
     PlaneStrain,

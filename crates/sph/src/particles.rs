@@ -1,9 +1,10 @@
 //! Particle storage: a structure of arrays, one vector per field, permuted or filtered together.
 
 use crate::math::{Matrix, Real, Vector};
+use serde::{Deserialize, Serialize};
 
 /// The particles of all bodies, as a structure of arrays.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Particles<const D: usize> {
     /// Position x, m.
     pub position: Vec<Vector<D>>,

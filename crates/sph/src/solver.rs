@@ -30,10 +30,11 @@ use crate::neighbours::{CellGrid, NeighbourList};
 use crate::particles::Particles;
 use crate::timestep::TimeStepControl;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
 
 /// Numerical settings of a run.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SolverSettings {
     /// Particle spacing dx, m.
     pub spacing: Real,

@@ -5,9 +5,10 @@
 //! repulsion between particles in tension that stops them clumping.
 
 use crate::math::{symmetric_eigen, Matrix, Real};
+use serde::{Deserialize, Serialize};
 
 /// Settings of the artificial stress.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ArtificialStress {
     /// epsilon, typically 0.3.
     pub epsilon: Real,

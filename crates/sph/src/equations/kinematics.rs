@@ -16,6 +16,7 @@ use crate::kernel::Kernel;
 use crate::math::{try_inverse, Matrix, Real, Vector};
 use crate::neighbours::NeighbourList;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// Below this determinant (of `M_i`, which is the identity for a full support) the correction is not applied:
 /// the particle has too few neighbours for `M_i` to be inverted reliably.
@@ -43,7 +44,7 @@ pub fn contact_pair_active<const D: usize>(
 }
 
 /// Outputs of stage 1 for one particle.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub struct Kinematics<const D: usize> {
     /// Correction matrix B_i = M_i^-1 (identity when the correction is off or M_i is singular).
     pub correction: Matrix<D>,

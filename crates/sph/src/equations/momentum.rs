@@ -17,6 +17,7 @@ use crate::kernel::Kernel;
 use crate::math::{Matrix, Real, Vector};
 use crate::neighbours::NeighbourList;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// Per-particle inputs of stage 3 besides the fields.
 pub struct MomentumInputs<'a, const D: usize> {
@@ -42,7 +43,7 @@ pub struct MomentumSettings {
 }
 
 /// Outputs of stage 3 for one particle.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub struct Acceleration<const D: usize> {
     /// Total acceleration, m/s^2.
     pub total: Vector<D>,

@@ -29,6 +29,7 @@ use crate::kernel::Kernel;
 use crate::math::{Real, Vector};
 use crate::neighbours::NeighbourList;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// Default fraction of critical damping of a contact pair: 1. An undamped contact pair is an oscillator that the
 /// impact excites and nothing damps (measured on the equal-block impact: the contact force swings between 20% and
@@ -37,7 +38,7 @@ use rayon::prelude::*;
 pub const DEFAULT_DAMPING: Real = 1.0;
 
 /// Settings of the penalty contact (see the module documentation for the law).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PenaltySettings {
     /// Stiffness scale `s`: the pair stiffness is `s M dx^(D-2)`. Default 1 (as stiff as the bulk).
     pub stiffness_scale: Real,

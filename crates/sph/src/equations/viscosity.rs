@@ -2,9 +2,10 @@
 //! (Monaghan 1992; Liu & Liu 2003 eq. 4.66).
 
 use crate::math::{Real, Vector};
+use serde::{Deserialize, Serialize};
 
 /// Coefficients of the artificial viscosity.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ArtificialViscosity {
     /// Linear (bulk) coefficient alpha.
     pub alpha: Real,

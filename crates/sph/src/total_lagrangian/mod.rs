@@ -43,6 +43,7 @@ use forces::{internal_accelerations, TlForceInputs, TlForceSettings};
 use hourglass::{corrected_gradient_sums, HourglassInputs, HourglassMoments};
 use rayon::prelude::*;
 use reference::{reference_corrections, ReferencePairs};
+use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
 
 /// Default hourglass coefficient alpha (see [`hourglass`]). Measured (docs/total-lagrangian.md): on the colliding
@@ -53,7 +54,7 @@ use std::marker::PhantomData;
 pub const DEFAULT_HOURGLASS: Real = 1.0;
 
 /// The contact between bodies of the total-Lagrangian solver.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum TlContact {
     /// Penalty springs between particles of different bodies ([`crate::equations::penalty`]).
     Penalty(PenaltySettings),
@@ -63,7 +64,7 @@ pub enum TlContact {
 }
 
 /// Settings of the total-Lagrangian formulation besides [`SolverSettings`].
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TlSettings {
     /// Hourglass coefficient alpha of [`hourglass`] (0: off). Default [`DEFAULT_HOURGLASS`].
     pub hourglass: Real,

@@ -230,3 +230,28 @@ pub fn with_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T 
         .unwrap()
         .install(f)
 }
+
+/// Two steel blocks of nx x ny particles of spacing dx, each as long (x) as its nx particles and centred on
+/// y = 0, touching at x = 0 (their facing particle layers one spacing apart) and closing at `v_rel`.
+pub fn equal_blocks(nx: usize, ny: usize, dx: f64, v_rel: f64) -> Vec<BodySetup<2>> {
+    let len = nx as f64 * dx;
+    let h = ny as f64 * dx;
+    vec![
+        block("left", [-len, -0.5 * h], nx, ny, dx, [0.5 * v_rel, 0.0]),
+        block("right", [0.0, -0.5 * h], nx, ny, dx, [-0.5 * v_rel, 0.0]),
+    ]
+}
+
+/// Spacing of [`drifting_blocks`], m.
+pub const DRIFT_DX: f64 = 1e-3;
+
+/// Two touching blocks of 6 x 8 particles of spacing [`DRIFT_DX`], `a` on the left, `b` on the right, that
+/// drift at 300 m/s, so that the neighbour and contact lists are rebuilt every few steps, and close at 2 m/s, so
+/// that they interact: the set-up of the checkpoint tests.
+pub fn drifting_blocks() -> Vec<BodySetup<2>> {
+    let dx = DRIFT_DX;
+    vec![
+        block("a", [-6e-3, -0.5 * dx], 6, 8, dx, [301.0, 0.0]),
+        block("b", [0.0, -0.5 * dx], 6, 8, dx, [299.0, 0.0]),
+    ]
+}

@@ -49,6 +49,7 @@
 use crate::math::{Matrix, Real, Vector};
 use crate::neighbours::CellGrid;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// No vertex (end of an open chain).
 const NONE: u32 = u32::MAX;
@@ -74,7 +75,7 @@ pub struct SurfaceChain<const D: usize> {
 }
 
 /// Settings of the surface contact (see the module documentation for the law).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SurfaceContactSettings {
     /// Stiffness scale `s`: the penalty per unit area is `s M / dx`. Default 1.
     pub stiffness_scale: Real,
@@ -766,7 +767,7 @@ impl<const D: usize> SurfaceContact<D> {
 }
 
 /// The evolving state of the surface contact (see [`SurfaceContact::saved_state`]).
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct SurfaceContactState<const D: usize> {
     /// Friction force of each vertex as slave, N (N/m in 2D).
     pub friction: Vec<Vector<D>>,
