@@ -1,79 +1,10 @@
 //! Typing a parsed TOML document into a [`Case`]: the schema of the case file. Each section's reader asks for its
 //! keys; unknown keys, wrong types, vector lengths and shape names are reported here, ranges in `validate`.
 
+use super::keys::{elsewhere, shape_key_hint, SECTION_KEYS, SHAPES_2D, SHAPES_3D, SHAPE_KEYS};
 use super::reader::{quote, suggest, Invalid, TableReader};
 use super::*;
 use toml::Value;
-
-/// The sections of a case file and their keys, to tell a user which section a misplaced key belongs in.
-const SECTION_KEYS: &[(&str, &[&str])] = &[
-    ("domain", &["dimension", "plane"]),
-    (
-        "discretization",
-        &["spacing", "smoothing_ratio", "kernel", "contact_radius"],
-    ),
-    (
-        "solver",
-        &[
-            "end_time",
-            "cfl",
-            "scheme",
-            "formulation",
-            "contact",
-            "friction",
-            "correction",
-            "stress_rate",
-            "artificial_viscosity",
-            "artificial_stress",
-            "hourglass",
-            "penalty",
-        ],
-    ),
-    (
-        "output",
-        &[
-            "dir",
-            "snapshot_interval",
-            "history_interval",
-            "profile_times",
-        ],
-    ),
-    (
-        "gear_pair",
-        &[
-            "module",
-            "pressure_angle_deg",
-            "face_width",
-            "addendum",
-            "dedendum",
-            "root_radius",
-            "backlash",
-            "initial_gap",
-            "rim",
-            "hold_depth",
-            "surface_layers",
-            "driver",
-            "driven",
-        ],
-    ),
-];
-
-/// Keys of each shape, besides the keys every body has.
-const SHAPE_KEYS: &[(&str, &[&str])] = &[
-    ("rectangle", &["min", "max", "center"]),
-    ("disc", &["center", "radius"]),
-    ("annulus", &["center", "radius", "inner_radius"]),
-    ("box", &["min", "max", "center"]),
-    ("sphere", &["center", "radius"]),
-    (
-        "cylinder",
-        &["center", "radius", "inner_radius", "axis", "length"],
-    ),
-];
-
-/// The shapes of each dimension.
-const SHAPES_2D: [&str; 3] = ["rectangle", "disc", "annulus"];
-const SHAPES_3D: [&str; 3] = ["box", "sphere", "cylinder"];
 
 /// The result of typing: a case with defaults in place of every wrong value, and the problems found.
 pub(super) struct Parsed {
@@ -82,14 +13,6 @@ pub(super) struct Parsed {
     /// Bodies whose shape could not be read, left out of the geometric checks of `validate` (their shape is a
     /// stand-in).
     pub tainted_bodies: Vec<bool>,
-}
-
-/// Which section holds `key`, for the hint on a misplaced key.
-fn elsewhere(here: &str, key: &str) -> Option<String> {
-    SECTION_KEYS
-        .iter()
-        .find(|(s, keys)| *s != here && keys.contains(&key))
-        .map(|(s, _)| format!("`{key}` belongs in [{s}] ({s}.{key})"))
 }
 
 pub(super) fn parse(doc: &toml::Table) -> Parsed {
@@ -774,20 +697,6 @@ fn body(
         },
         shape_ok,
     )
-}
-
-/// Explains a key that belongs to another shape than the body's `shape`.
-fn shape_key_hint(shape: &str, key: &str) -> Option<String> {
-    let keys = SHAPE_KEYS.iter().find(|(n, _)| *n == shape)?.1;
-    let of_other = SHAPE_KEYS
-        .iter()
-        .any(|(n, k)| *n != shape && k.contains(&key));
-    of_other.then(|| {
-        format!(
-            "`{key}` is not a key of a {shape}, whose shape keys are {}",
-            keys.join(", ")
-        )
-    })
 }
 
 /// A required point of a shape; `None` (recorded) when absent or wrong.
