@@ -10,19 +10,14 @@ use sph::{CubicSpline, ElasticMaterial, Solver, SolverSettings, StressState, Vec
 
 const DX: f64 = 0.125e-3;
 
-/// Two identical steel blocks, each `len` long (x) and `height` tall, touching at x = 0 and closing at `v_rel`.
+/// Two identical steel blocks of nx x ny particles, touching at x = 0 and closing at `v_rel`.
 fn equal_blocks(
     settings: SolverSettings,
     nx: usize,
     ny: usize,
     v_rel: f64,
 ) -> Solver<CubicSpline, 2> {
-    let len = nx as f64 * DX;
-    let h = ny as f64 * DX;
-    // The surfaces touch when the particle centres are one spacing apart.
-    let left = block("left", [-len, -0.5 * h], nx, ny, DX, [0.5 * v_rel, 0.0]);
-    let right = block("right", [0.0, -0.5 * h], nx, ny, DX, [-0.5 * v_rel, 0.0]);
-    Solver::new(settings, vec![left, right]).unwrap()
+    Solver::new(settings, common::equal_blocks(nx, ny, DX, v_rel)).unwrap()
 }
 
 struct ImpactRecord {

@@ -211,26 +211,7 @@ const NY: usize = 80;
 const V_REL: f64 = 1.0;
 
 fn equal_blocks(settings: SolverSettings, tl: TlSettings, nx: usize, ny: usize) -> Tl {
-    let len = nx as f64 * BLOCK_DX;
-    let h = ny as f64 * BLOCK_DX;
-    // Touching: the facing particle layers are one spacing apart.
-    let left = block(
-        "left",
-        [-len, -0.5 * h],
-        nx,
-        ny,
-        BLOCK_DX,
-        [0.5 * V_REL, 0.0],
-    );
-    let right = block(
-        "right",
-        [0.0, -0.5 * h],
-        nx,
-        ny,
-        BLOCK_DX,
-        [-0.5 * V_REL, 0.0],
-    );
-    Tl::new(settings, vec![left, right], tl).unwrap()
+    Tl::new(settings, common::equal_blocks(nx, ny, BLOCK_DX, V_REL), tl).unwrap()
 }
 
 struct Impact {
