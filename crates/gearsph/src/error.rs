@@ -1,4 +1,4 @@
-//! Errors that reach the user, and the exit code each one maps to (DESIGN.md, "Command line").
+//! Errors that reach the user, and the exit code each one maps to (docs/architecture.md, "Command line").
 
 use std::fmt;
 

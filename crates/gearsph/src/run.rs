@@ -1,5 +1,5 @@
 //! The run loop: builds the model, steps the solver, has the outputs recorded ([`crate::record`]) and written,
-//! and writes checkpoints, the summary and the figures (docs/case-files.md, "Outputs").
+//! and writes checkpoints, the summary and the figures (docs/architecture.md, "Outputs").
 
 use crate::case::{Case, Dimension, Formulation, KernelChoice};
 use crate::checkpoint as ckpt;

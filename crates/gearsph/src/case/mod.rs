@@ -1,4 +1,4 @@
-//! Case files: the one place where TOML becomes simulation parameters (DESIGN.md, "Case files").
+//! Case files: the one place where TOML becomes simulation parameters (docs/case-files.md).
 //!
 //! A case file is read in four stages, and every problem of every stage is reported at once:
 //! 1. TOML syntax ([`toml`]; errors carry `line:column`);
@@ -413,7 +413,7 @@ pub struct DrivenSpec {
 /// Feasibility (pointed tips, undercut, interference) is checked when the model is built, not here.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GearPairSpec {
-    /// `module`: m, metres, > 0. Default 4e-3 (DESIGN.md: the printed 0.04 mm cannot be the paper's).
+    /// `module`: m, metres, > 0. Default 4e-3 (docs/case-files.md: the printed 0.04 mm cannot be the paper's).
     pub module: f64,
     /// `pressure_angle_deg`: alpha, degrees, in [10, 35]. Default 20.
     pub pressure_angle_deg: f64,

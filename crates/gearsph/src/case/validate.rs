@@ -13,7 +13,8 @@ pub const MIN_PARTICLES_ACROSS: f64 = 4.0;
 const MIN_SPACINGS_PER_MODULE: f64 = 8.0;
 
 /// Number of times a P-wave may cross the pinion's pitch diameter before the run is suspicious: the paper's
-/// figures show one propagation through the pinion (DESIGN.md, the printed module).
+/// figures show one propagation through the pinion (docs/case-files.md, `[gear_pair]` module, and the
+/// `paper-printed-module` case).
 const MAX_WAVE_CROSSINGS: f64 = 10.0;
 
 /// Number of VTK snapshots above which a warning about disk use is given.

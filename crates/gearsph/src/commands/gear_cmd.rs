@@ -161,7 +161,7 @@ fn make_gear(module: f64, teeth: u32, alpha_deg: f64, x: f64, rack: BasicRack) -
     Ok(Gear::new(spec)?)
 }
 
-/// The JSON object of one gear (SI units; keys of DESIGN.md, "Command line").
+/// The JSON object of one gear (SI units; keys of docs/architecture.md, "Command line").
 pub fn gear_json(g: &Gear) -> Value {
     let rack = g.spec().rack;
     json!({
@@ -184,7 +184,7 @@ pub fn gear_json(g: &Gear) -> Value {
     })
 }
 
-/// The JSON object of a pair (SI units; keys of DESIGN.md, "Command line", and the case's `summary.json`).
+/// The JSON object of a pair (SI units; keys of docs/architecture.md, "Command line", and the case's `summary.json`).
 pub fn pair_json(p: &GearPair) -> Value {
     let (rw1, rw2) = p.working_pitch_radii();
     let (lo, hi) = p.roll_angle_range();

@@ -104,7 +104,7 @@ pub fn interrupt_flag() -> Arc<AtomicBool> {
             );
         });
         if let Err(e) = installed {
-            log::warn!("Ctrl-C will not stop runs cleanly: {e}");
+            eprintln!("warning: Ctrl-C will not stop runs cleanly: {e}");
         }
         flag
     })
