@@ -1,13 +1,11 @@
 //! The embedded benchmark cases run through the application, checked against their analytical values.
 
+mod common;
+
+use common::temp_dir;
+
 use gearsph::case::{embedded, Case};
 use gearsph::run::{run_case, RunOptions};
-
-fn temp_dir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("gearsph-bench-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
 
 /// `oscillating-plate` as shipped (12 layers, 1.2 periods): the plate's mean v_y (history.csv, `plate.vy_m_s`)
 /// starts at its largest value and crosses zero at T/4 and 3T/4; thin-plate theory gives T = 0.2541 s, and the
@@ -17,7 +15,7 @@ fn temp_dir(name: &str) -> std::path::PathBuf {
 fn oscillating_plate_case_swings_at_the_thin_plate_period() {
     let e = embedded::get("oscillating-plate").unwrap();
     let case = Case::from_toml(e.text, e.name, &[]).unwrap();
-    let dir = temp_dir("plate");
+    let dir = temp_dir("bench", "plate");
     let r = run_case(&case, &RunOptions::new(&dir)).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     let t = r.history.column("time_s").unwrap();

@@ -2,11 +2,15 @@
 //! equal-block impact through the command line and transmits the analytical interface traction; a
 //! total-Lagrangian run interrupted and resumed gives the uninterrupted run's outputs bit for bit.
 
+mod common;
+
+use common::{run_lib, temp_dir};
+
 use gearsph::case::Case;
 use gearsph::commands::resume::resume_dir;
 use gearsph::run::{run_case_with, RunControl, RunOptions};
 use gearsph::AppError;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Height of the embedded block-impact case's blocks, m.
 const BLOCK_HEIGHT: f64 = 0.01;
@@ -29,15 +33,6 @@ const COMBINATIONS: [(&str, &str); 4] = [
     ("total_lagrangian", "penalty"),
     ("total_lagrangian", "surface"),
 ];
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!(
-        "gearsph-formulations-{}-{name}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
 
 /// Columns and rows of a CSV file of numbers.
 fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
@@ -75,21 +70,15 @@ fn contact_traction(dir: &Path) -> f64 {
     window.iter().sum::<f64>() / window.len() as f64 / BLOCK_HEIGHT
 }
 
-fn run_cli(args: &[&str]) -> i32 {
-    let mut v = vec!["gearsph".to_string()];
-    v.extend(args.iter().map(|s| s.to_string()));
-    gearsph::cli::run_args(&v)
-}
-
 #[test]
 fn every_combination_transmits_the_impact_traction() {
     let target = analytical_traction();
     let mut failures = Vec::new();
     for (formulation, contact) in COMBINATIONS {
-        let out = temp_dir(&format!("{formulation}-{contact}"));
+        let out = temp_dir("formulations", &format!("{formulation}-{contact}"));
         let f = format!("solver.formulation=\"{formulation}\"");
         let c = format!("solver.contact=\"{contact}\"");
-        let code = run_cli(&[
+        let code = run_lib(&[
             "run",
             "block-impact",
             "--out",
@@ -177,9 +166,9 @@ fn resumed_run_matches(label: &str, contact: &[&str]) {
     .map(|s| s.to_string())
     .collect();
     let case = Case::from_toml(text, "block-impact", &overrides).unwrap();
-    let whole = temp_dir(&format!("tl-whole-{label}"));
+    let whole = temp_dir("formulations", &format!("tl-whole-{label}"));
     run_case_with(&case, &RunOptions::new(&whole), &RunControl::default()).unwrap();
-    let parts = temp_dir(&format!("tl-parts-{label}"));
+    let parts = temp_dir("formulations", &format!("tl-parts-{label}"));
     let stopping = RunControl {
         stop_at_time: Some(0.9e-6),
         ..RunControl::default()

@@ -1,34 +1,15 @@
 //! `gearsph gear` and `gearsph pair`: JSON values, refusals with exit code 2, exports that parse.
 
+mod common;
+
+use common::{run_bin, run_lib};
+
 use std::path::PathBuf;
-use std::process::Command;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_gearsph"))
-}
-
-/// Runs the binary; returns (exit code, stdout, stderr).
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = bin().args(args).output().expect("run gearsph");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn json(args: &[&str]) -> serde_json::Value {
-    let (code, out, err) = run(args);
+    let (code, out, err) = run_bin(args);
     assert_eq!(code, 0, "{args:?}: {err}");
     serde_json::from_str(&out).unwrap_or_else(|e| panic!("{args:?}: {e}: {out}"))
-}
-
-fn lib_code(args: &[&str]) -> i32 {
-    let v: Vec<String> = std::iter::once("gearsph")
-        .chain(args.iter().copied())
-        .map(String::from)
-        .collect();
-    gearsph::cli::run_args(&v)
 }
 
 fn close(v: &serde_json::Value, key: &str, want: f64, rel: f64) {
@@ -90,7 +71,7 @@ fn gear_json_has_the_iso_values() {
 
 #[test]
 fn gear_table_is_in_millimetres() {
-    let (code, out, _) = run(&["gear", "--module", "4mm", "--teeth", "42"]);
+    let (code, out, _) = run_bin(&["gear", "--module", "4mm", "--teeth", "42"]);
     assert_eq!(code, 0);
     assert!(
         out.contains("176.0000 mm") && out.contains("157.8684 mm"),
@@ -222,7 +203,7 @@ fn impossible_gears_exit_2_naming_the_parameter() {
         (&["pair", "--module", "4mm", "--teeth", "21", "3"], "teeth"),
     ];
     for (args, name) in cases {
-        let (code, _, err) = run(args);
+        let (code, _, err) = run_bin(args);
         assert_eq!(code, 2, "{args:?}: {err}");
         assert!(
             err.contains(name),
@@ -230,13 +211,13 @@ fn impossible_gears_exit_2_naming_the_parameter() {
         );
         assert!(!err.contains("panicked"), "{err}");
     }
-    assert_eq!(lib_code(&["gear", "--module", "4mm", "--teeth", "3"]), 2);
+    assert_eq!(run_lib(&["gear", "--module", "4mm", "--teeth", "3"]), 2);
 }
 
 #[test]
 fn unknown_export_extension_exits_2_naming_file_and_extensions() {
     let path = tmp("gear.stl");
-    let (code, _, err) = run(&[
+    let (code, _, err) = run_bin(&[
         "gear",
         "--module",
         "4mm",
@@ -257,7 +238,7 @@ fn unknown_export_extension_exits_2_naming_file_and_extensions() {
 fn svg_export_parses_as_xml() {
     let path = tmp("gear.svg");
     assert_eq!(
-        lib_code(&[
+        run_lib(&[
             "gear",
             "--module",
             "4mm",
@@ -298,7 +279,7 @@ fn csv_export_is_a_closed_simple_polygon() {
     let path = tmp("gear.csv");
     let p = path.to_str().unwrap();
     assert_eq!(
-        lib_code(&[
+        run_lib(&[
             "gear",
             "--module",
             "4mm",
@@ -352,7 +333,7 @@ fn particle_exports_are_written() {
     ];
     let mut a: Vec<&str> = args.to_vec();
     a.push(pdb.to_str().unwrap());
-    assert_eq!(lib_code(&a), 0);
+    assert_eq!(run_lib(&a), 0);
     let text = std::fs::read_to_string(&pdb).unwrap();
     let atoms = text.lines().filter(|l| l.starts_with("HETATM")).count();
     assert!(atoms > 1000, "{atoms}");
@@ -360,7 +341,7 @@ fn particle_exports_are_written() {
     let vtu = tmp("gear.vtu");
     a.pop();
     a.push(vtu.to_str().unwrap());
-    assert_eq!(lib_code(&a), 0);
+    assert_eq!(run_lib(&a), 0);
     let bytes = std::fs::read(&vtu).unwrap();
     let head = String::from_utf8_lossy(&bytes[..bytes.len().min(4000)]);
     assert!(

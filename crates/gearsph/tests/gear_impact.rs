@@ -1,6 +1,10 @@
 //! The gear meshing impact of the paper, end to end at a coarse resolution: contact onset, linearity in speed,
 //! no interpenetration, the profile maximum near the pitch circle.
 
+mod common;
+
+use common::temp_dir;
+
 use gearsph::case::Case;
 use gearsph::run::{run_case, RunOptions, RunResult};
 use sph::diagnostics::min_interbody_distance;
@@ -8,17 +12,11 @@ use sph::{CubicSpline, Simulation, Solver};
 
 const COARSE: &str = "discretization.spacing=0.4e-3";
 
-fn temp_dir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("gearsph-gear-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
 fn run(name: &str, overrides: &[&str]) -> RunResult {
     let mut o: Vec<String> = vec![COARSE.to_string()];
     o.extend(overrides.iter().map(|s| s.to_string()));
     let case = Case::from_toml("", name, &o).unwrap();
-    let dir = temp_dir(name);
+    let dir = temp_dir("gear", name);
     let r = run_case(&case, &RunOptions::new(&dir)).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     r
@@ -205,7 +203,7 @@ fn three_d_mid_face_stress_matches_plane_strain() {
         let mut o: Vec<String> = common.iter().map(|s| s.to_string()).collect();
         o.push(format!("domain.dimension={dimension}"));
         let case = Case::from_toml("", name, &o).unwrap();
-        let dir = temp_dir(name);
+        let dir = temp_dir("gear", name);
         let r = run_case(&case, &RunOptions::new(&dir)).unwrap();
         let _ = std::fs::remove_dir_all(&dir);
         let flank = r.summary["profiles"][0]["max_von_mises_pa"]

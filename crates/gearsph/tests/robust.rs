@@ -2,6 +2,10 @@
 //! stop the run; an interrupted (Ctrl-C) or killed run resumes from its checkpoint to results identical, bit
 //! for bit, to the uninterrupted run; a killed run leaves only complete files; bad checkpoints are refused.
 
+mod common;
+
+use common::{gearsph_bin, read_vtu, temp_dir};
+
 use gearsph::case::Case;
 use gearsph::commands::resume::resume_dir;
 use gearsph::run::{run_case_with, Fault, RunControl, RunOptions};
@@ -9,12 +13,6 @@ use gearsph::AppError;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("gearsph-robust-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
 
 /// The embedded block impact (two steel blocks at 1 m/s) with these overrides.
 fn blocks(overrides: &[&str]) -> Case {
@@ -77,50 +75,9 @@ fn assert_same_results(a: &Path, b: &Path) {
     }
 }
 
-/// Checks that a VTU file written by gearsph is complete: its header, every appended block with the byte
-/// count and offset the header gives, and the closing tags. Returns the Float64 arrays by name.
+/// Checks that a VTU file written by gearsph is complete ([`read_vtu`]); returns the Float64 arrays by name.
 fn check_vtu(path: &Path) -> Result<Vec<(String, Vec<f64>)>, String> {
-    let bytes = read(path);
-    let marker = b"<AppendedData encoding=\"raw\">\n   _";
-    let start = bytes
-        .windows(marker.len())
-        .position(|w| w == marker)
-        .ok_or("no appended data")?
-        + marker.len();
-    let header = std::str::from_utf8(&bytes[..start]).map_err(|e| e.to_string())?;
-    let mut arrays = Vec::new();
-    for line in header.lines().filter(|l| l.contains("<DataArray")) {
-        let attr = |k: &str| -> Option<String> {
-            let i = line.find(&format!(" {k}=\""))? + k.len() + 3;
-            Some(line[i..i + line[i..].find('"')?].to_string())
-        };
-        let offset: usize = attr("offset").ok_or("no offset")?.parse().unwrap();
-        arrays.push((attr("Name").unwrap(), attr("type").unwrap(), offset));
-    }
-    let mut at = 0usize;
-    let mut floats = Vec::new();
-    for (name, ty, offset) in arrays {
-        if offset != at {
-            return Err(format!("{name}: offset {offset}, block at {at}"));
-        }
-        let p = start + at;
-        let len_bytes: [u8; 8] = bytes.get(p..p + 8).ok_or("truncated")?.try_into().unwrap();
-        let len = u64::from_le_bytes(len_bytes) as usize;
-        let data = bytes.get(p + 8..p + 8 + len).ok_or("truncated block")?;
-        if ty == "Float64" {
-            floats.push((
-                name,
-                data.chunks(8)
-                    .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
-                    .collect(),
-            ));
-        }
-        at += 8 + len;
-    }
-    if &bytes[start + at..] != b"\n  </AppendedData>\n</VTKFile>\n" {
-        return Err("bad ending".into());
-    }
-    Ok(floats)
+    read_vtu(path).map(|v| v.float_arrays())
 }
 
 /// Checks that a CSV file is complete: newline-terminated, every row with the header's column count.
@@ -164,7 +121,7 @@ fn check_pvd(dir: &Path) -> usize {
 
 #[test]
 fn injected_nan_fails_with_exit_3_and_keeps_the_last_good_state() {
-    let dir = temp_dir("nan");
+    let dir = temp_dir("robust", "nan");
     // The paper's scheme: its stress is integrated state, so a NaN put into it stays (the total-Lagrangian
     // stress is recomputed from the positions every step).
     let mut o = SMALL.to_vec();
@@ -218,7 +175,7 @@ fn injected_nan_fails_with_exit_3_and_keeps_the_last_good_state() {
 /// right block's surface; the run fails (exit 3) and says where.
 #[test]
 fn a_surface_pushed_through_another_stops_the_run() {
-    let dir = temp_dir("passed-through");
+    let dir = temp_dir("robust", "passed-through");
     let case = blocks(&SMALL);
     assert_eq!(case.solver.contact.name(), "surface");
     let control = RunControl {
@@ -250,7 +207,7 @@ fn a_surface_pushed_through_another_stops_the_run() {
 
 #[test]
 fn interpenetrating_bodies_stop_the_run() {
-    let dir = temp_dir("interpenetration");
+    let dir = temp_dir("robust", "interpenetration");
     let mut o = SMALL.to_vec();
     o.push("output.history_interval=1e-8");
     // The particle-pair penalty contact, whose check is the particle distance (the surface contact's is below).
@@ -296,7 +253,7 @@ fn interpenetrating_bodies_stop_the_run() {
 #[test]
 fn interrupted_and_resumed_run_matches_the_uninterrupted_one_bit_for_bit() {
     let case = blocks(&SMALL);
-    let whole = temp_dir("whole");
+    let whole = temp_dir("robust", "whole");
     let control = RunControl {
         checkpoint_interval: Some(1e-6),
         ..RunControl::default()
@@ -305,7 +262,7 @@ fn interrupted_and_resumed_run_matches_the_uninterrupted_one_bit_for_bit() {
     assert_eq!(summary(&whole)["status"], "completed");
 
     // Stopped at 1.3 us as Ctrl-C would stop it: outputs so far, a checkpoint, exit code 130.
-    let parts = temp_dir("parts");
+    let parts = temp_dir("robust", "parts");
     let stopping = RunControl {
         stop_at_time: Some(1.3e-6),
         ..control.clone()
@@ -320,7 +277,7 @@ fn interrupted_and_resumed_run_matches_the_uninterrupted_one_bit_for_bit() {
     check_pvd(&parts);
 
     // A checkpoint of a changed case, a damaged one and one of another version are refused with exit 2.
-    let changed = temp_dir("changed");
+    let changed = temp_dir("robust", "changed");
     copy_dir(&parts, &changed);
     let text = std::fs::read_to_string(changed.join("case.toml")).unwrap();
     let edited = text.replacen("cfl = 0.3", "cfl = 0.25", 1);
@@ -361,7 +318,7 @@ fn interrupted_and_resumed_run_matches_the_uninterrupted_one_bit_for_bit() {
     assert_same_results(&whole, &parts);
 
     // A run killed after its last periodic checkpoint: resuming from it rewrites every later output.
-    let killed = temp_dir("after-checkpoint");
+    let killed = temp_dir("robust", "after-checkpoint");
     copy_dir(&whole, &killed);
     for f in ["history.csv", "probes.csv", "snapshots.pvd", "summary.json"] {
         std::fs::remove_file(killed.join(f)).unwrap();
@@ -375,7 +332,7 @@ fn interrupted_and_resumed_run_matches_the_uninterrupted_one_bit_for_bit() {
 
 #[test]
 fn a_checkpoint_of_the_old_byte_format_is_refused_naming_the_format() {
-    let dir = temp_dir("old-format");
+    let dir = temp_dir("robust", "old-format");
     let stopping = RunControl {
         stop_at_time: Some(0.2e-6),
         ..RunControl::default()
@@ -418,9 +375,9 @@ fn resumed_gear_run_has_the_same_profiles_and_figures() {
         figures: true,
         ..RunOptions::new(dir)
     };
-    let whole = temp_dir("gear-whole");
+    let whole = temp_dir("robust", "gear-whole");
     run_case_with(&case, &with_figures(&whole), &RunControl::default()).unwrap();
-    let parts = temp_dir("gear-parts");
+    let parts = temp_dir("robust", "gear-parts");
     let stopping = RunControl {
         stop_at_time: Some(0.7e-6),
         ..RunControl::default()
@@ -465,7 +422,7 @@ fn copy_dir(from: &Path, to: &Path) {
 fn longer_reference() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
-        let dir = temp_dir("longer-whole");
+        let dir = temp_dir("robust", "longer-whole");
         run_case_with(
             &blocks(&LONGER),
             &RunOptions::new(&dir),
@@ -478,7 +435,7 @@ fn longer_reference() -> &'static Path {
 
 /// Starts `gearsph run` on [`LONGER`] into `dir` with one thread and checkpoints every 0.5 us.
 fn spawn_longer(dir: &Path) -> std::process::Child {
-    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_gearsph"));
+    let mut cmd = gearsph_bin();
     cmd.args(["run", "block-impact", "--out", dir.to_str().unwrap()]);
     for o in LONGER {
         cmd.args(["--set", o]);
@@ -509,7 +466,7 @@ fn wait_for(path: &Path) {
 }
 
 fn resume_cli(dir: &Path) -> i32 {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearsph"))
+    let out = gearsph_bin()
         .args([
             "resume",
             dir.to_str().unwrap(),
@@ -525,7 +482,7 @@ fn resume_cli(dir: &Path) -> i32 {
 #[cfg(unix)]
 #[test]
 fn ctrl_c_stops_the_binary_with_130_and_resume_finishes_the_run() {
-    let dir = temp_dir("ctrl-c");
+    let dir = temp_dir("robust", "ctrl-c");
     let child = spawn_longer(&dir);
     wait_for(&dir.join("snapshots/snapshot_0002.vtu"));
     let sent = std::process::Command::new("sh")
@@ -553,7 +510,7 @@ fn ctrl_c_stops_the_binary_with_130_and_resume_finishes_the_run() {
 #[cfg(unix)]
 #[test]
 fn a_killed_run_leaves_complete_files_and_resumes_to_the_same_results() {
-    let dir = temp_dir("killed");
+    let dir = temp_dir("robust", "killed");
     let mut child = spawn_longer(&dir);
     wait_for(&dir.join("checkpoint.bin"));
     wait_for(&dir.join("snapshots/snapshot_0004.vtu"));

@@ -1,23 +1,13 @@
 //! End-to-end runs through the command line: outputs and their columns, bad input, the gear case.
 
-use std::path::PathBuf;
+mod common;
 
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("gearsph-run-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn run(args: &[&str]) -> i32 {
-    let mut v = vec!["gearsph".to_string()];
-    v.extend(args.iter().map(|s| s.to_string()));
-    gearsph::cli::run_args(&v)
-}
+use common::{run_lib, temp_dir};
 
 #[test]
 fn block_impact_writes_every_output_with_the_contract_columns() {
-    let out = temp_dir("blocks");
-    let code = run(&[
+    let out = temp_dir("run", "blocks");
+    let code = run_lib(&[
         "run",
         "block-impact",
         "--out",
@@ -78,7 +68,7 @@ fn block_impact_writes_every_output_with_the_contract_columns() {
     assert!(gearsph::case::Case::from_toml(&resolved, "case.toml", &[]).is_ok());
     // An existing output directory is not overwritten without --force.
     assert_eq!(
-        run(&[
+        run_lib(&[
             "run",
             "block-impact",
             "--out",
@@ -93,8 +83,8 @@ fn block_impact_writes_every_output_with_the_contract_columns() {
 
 #[test]
 fn gear_case_writes_the_tooth_profile_and_gear_data() {
-    let out = temp_dir("gears");
-    let code = run(&[
+    let out = temp_dir("run", "gears");
+    let code = run_lib(&[
         "run",
         "--out",
         out.to_str().unwrap(),
@@ -122,13 +112,13 @@ fn gear_case_writes_the_tooth_profile_and_gear_data() {
 
 #[test]
 fn bad_input_exits_with_code_2() {
-    let out = temp_dir("bad");
+    let out = temp_dir("run", "bad");
     assert_eq!(
-        run(&["run", "no-such-case.toml", "--out", out.to_str().unwrap()]),
+        run_lib(&["run", "no-such-case.toml", "--out", out.to_str().unwrap()]),
         2
     );
     assert_eq!(
-        run(&[
+        run_lib(&[
             "run",
             "--set",
             "solver.cfl=2",
@@ -138,7 +128,7 @@ fn bad_input_exits_with_code_2() {
         2
     );
     assert_eq!(
-        run(&[
+        run_lib(&[
             "run",
             "--set",
             "solver.formulation=\"total_lagrangian\"",
@@ -156,26 +146,35 @@ fn bad_input_exits_with_code_2() {
         "solver.contact=\"glue\"",
     ] {
         assert_eq!(
-            run(&["run", "--set", bad, "--out", out.to_str().unwrap()]),
+            run_lib(&["run", "--set", bad, "--out", out.to_str().unwrap()]),
             2,
             "{bad}"
         );
     }
-    assert_eq!(run(&["check", "--set", "gear_pair.driver.teeth=3"]), 2);
-    assert_eq!(run(&["run", "--threads", "0"]), 2);
+    assert_eq!(run_lib(&["check", "--set", "gear_pair.driver.teeth=3"]), 2);
+    assert_eq!(run_lib(&["run", "--threads", "0"]), 2);
     assert!(!out.exists(), "nothing is written for bad input");
-    assert_eq!(run(&["check"]), 0);
-    assert_eq!(run(&["check", "--set", "gear_pair.surface_layers=9"]), 2);
-    assert_eq!(run(&["check", "--set", "gear_pair.surface_layers=1.5"]), 2);
-    assert_eq!(run(&["check", "--set", "gear_pair.surface_layers=3"]), 0);
+    assert_eq!(run_lib(&["check"]), 0);
+    assert_eq!(
+        run_lib(&["check", "--set", "gear_pair.surface_layers=9"]),
+        2
+    );
+    assert_eq!(
+        run_lib(&["check", "--set", "gear_pair.surface_layers=1.5"]),
+        2
+    );
+    assert_eq!(
+        run_lib(&["check", "--set", "gear_pair.surface_layers=3"]),
+        0
+    );
 }
 
 /// `reproduce` (coarse and short through `--set`) runs both schemes at the three speeds and writes each run's
 /// outputs, each scheme's overlaid figures and one report with a section per scheme.
 #[test]
 fn reproduce_writes_both_schemes_and_one_report() {
-    let out = temp_dir("reproduce");
-    let code = run(&[
+    let out = temp_dir("run", "reproduce");
+    let code = run_lib(&[
         "reproduce",
         "--out",
         out.to_str().unwrap(),

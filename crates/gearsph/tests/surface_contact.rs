@@ -2,16 +2,14 @@
 //! at reduced resolution: the contact force and the root stress linear in the speed in every history row, for the
 //! paper's pair and for another one; contact onset when the exact surfaces meet; no interpenetration.
 
+mod common;
+
+use common::temp_dir;
+
 use gearsph::case::Case;
 use gearsph::run::{run_case, RunOptions, RunResult};
 use sph::total_lagrangian::TotalLagrangianSolver;
 use sph::CubicSpline;
-
-fn temp_dir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("gearsph-surface-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
 
 /// Runs the default case (the recommended scheme) with `overrides` for 10 us, without profiles or snapshots.
 fn run(name: &str, overrides: &[String]) -> RunResult {
@@ -23,7 +21,7 @@ fn run(name: &str, overrides: &[String]) -> RunResult {
     ];
     o.extend(overrides.iter().cloned());
     let case = Case::from_toml("", name, &o).unwrap();
-    let dir = temp_dir(name);
+    let dir = temp_dir("surface", name);
     let r = run_case(&case, &RunOptions::new(&dir)).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     r
@@ -189,7 +187,7 @@ fn flank_maximum_follows_the_contact_point() {
             "output.snapshot_interval=1.0".to_string(),
         ];
         let case = Case::from_toml("", "follow", &o).unwrap();
-        let dir = temp_dir(&format!("follow-{}", contact.trim_matches('"')));
+        let dir = temp_dir("surface", &format!("follow-{}", contact.trim_matches('"')));
         let r = run_case(&case, &RunOptions::new(&dir)).unwrap();
         let _ = std::fs::remove_dir_all(&dir);
         let at = r.summary["gear_pair"]["contact_radius_driven_m"]

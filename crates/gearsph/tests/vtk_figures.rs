@@ -1,5 +1,9 @@
 //! VTK output and PNG figures: files are valid, values survive bit-exact, bad input is an error, never a panic.
 
+mod common;
+
+use common::{f64s, i32s, i64s, read_vtu};
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -16,120 +20,13 @@ use gearsph::AppError;
 fn temp_dir(tag: &str) -> PathBuf {
     static COUNTER: AtomicUsize = AtomicUsize::new(0);
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    let dir = std::env::temp_dir().join(format!("gearsph-{tag}-{}-{n}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = common::temp_dir(tag, &n.to_string());
     std::fs::create_dir_all(&dir).expect("create temporary directory");
     dir
 }
 
 // ---------------------------------------------------------------------------------------------------------
 // VTK
-
-/// One `<DataArray>` of a VTU header.
-#[derive(Debug)]
-struct ArrayHeader {
-    vtk_type: String,
-    name: String,
-    components: usize,
-    offset: usize,
-}
-
-/// A VTU file read back: header attributes and the raw bytes of each appended array, by name.
-struct Vtu {
-    points: usize,
-    cells: usize,
-    arrays: Vec<(ArrayHeader, Vec<u8>)>,
-}
-
-impl Vtu {
-    fn array(&self, name: &str) -> &(ArrayHeader, Vec<u8>) {
-        self.arrays
-            .iter()
-            .find(|(h, _)| h.name == name)
-            .unwrap_or_else(|| panic!("array {name} missing"))
-    }
-}
-
-/// The value of attribute `key` in the XML element text `element`.
-fn attribute(element: &str, key: &str) -> Option<String> {
-    let pattern = format!(" {key}=\"");
-    let start = element.find(&pattern)? + pattern.len();
-    let end = start + element[start..].find('"')?;
-    Some(element[start..end].to_string())
-}
-
-/// Parses the XML header up to `<AppendedData>` and slices the raw appended block (UInt64 byte counts).
-fn read_vtu(path: &Path) -> Vtu {
-    let bytes = std::fs::read(path).expect("read vtu");
-    let marker = b"<AppendedData encoding=\"raw\">";
-    let appended_tag = bytes
-        .windows(marker.len())
-        .position(|w| w == marker)
-        .expect("AppendedData element");
-    let header = std::str::from_utf8(&bytes[..appended_tag]).expect("header is text");
-    assert!(header.starts_with("<?xml"));
-    let root = &header[header.find("<VTKFile").unwrap()..];
-    let root = &root[..root.find('>').unwrap()];
-    assert_eq!(attribute(root, "type").as_deref(), Some("UnstructuredGrid"));
-    assert_eq!(
-        attribute(root, "byte_order").as_deref(),
-        Some("LittleEndian")
-    );
-    assert_eq!(attribute(root, "header_type").as_deref(), Some("UInt64"));
-    let piece = &header[header.find("<Piece").unwrap()..];
-    let piece = &piece[..piece.find('>').unwrap()];
-    let points: usize = attribute(piece, "NumberOfPoints").unwrap().parse().unwrap();
-    let cells: usize = attribute(piece, "NumberOfCells").unwrap().parse().unwrap();
-
-    let underscore = appended_tag
-        + marker.len()
-        + bytes[appended_tag + marker.len()..]
-            .iter()
-            .position(|&b| b == b'_')
-            .expect("'_' marker");
-    let data = &bytes[underscore + 1..];
-    assert!(bytes.ends_with(b"</AppendedData>\n</VTKFile>\n"));
-
-    let mut arrays = Vec::new();
-    let mut rest = header;
-    while let Some(at) = rest.find("<DataArray") {
-        let element = &rest[at..at + rest[at..].find("/>").unwrap()];
-        assert_eq!(attribute(element, "format").as_deref(), Some("appended"));
-        let h = ArrayHeader {
-            vtk_type: attribute(element, "type").unwrap(),
-            name: attribute(element, "Name").unwrap(),
-            components: attribute(element, "NumberOfComponents").map_or(1, |c| c.parse().unwrap()),
-            offset: attribute(element, "offset").unwrap().parse().unwrap(),
-        };
-        let count = u64::from_le_bytes(data[h.offset..h.offset + 8].try_into().unwrap()) as usize;
-        let raw = data[h.offset + 8..h.offset + 8 + count].to_vec();
-        arrays.push((h, raw));
-        rest = &rest[at + 1..];
-    }
-    Vtu {
-        points,
-        cells,
-        arrays,
-    }
-}
-
-fn f64s(raw: &[u8]) -> Vec<f64> {
-    raw.chunks_exact(8)
-        .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
-        .collect()
-}
-
-fn i64s(raw: &[u8]) -> Vec<i64> {
-    raw.chunks_exact(8)
-        .map(|c| i64::from_le_bytes(c.try_into().unwrap()))
-        .collect()
-}
-
-fn i32s(raw: &[u8]) -> Vec<i32> {
-    raw.chunks_exact(4)
-        .map(|c| i32::from_le_bytes(c.try_into().unwrap()))
-        .collect()
-}
 
 /// Ten particles with a scalar, a vector, a tensor, an id and a flag; values chosen to exercise every bit
 /// pattern class (negative, subnormal, huge, NaN payload, -0).
@@ -206,7 +103,7 @@ fn vtu_round_trips_bit_exact() {
         "temporary file left behind"
     );
 
-    let vtu = read_vtu(&path);
+    let vtu = read_vtu(&path).unwrap();
     assert_eq!((vtu.points, vtu.cells), (10, 10));
 
     let (h, raw) = vtu.array("Points");
@@ -337,7 +234,7 @@ fn vtu_with_no_points_is_valid_and_unwritable_path_is_io_error() {
         }],
     )
     .unwrap();
-    let vtu = read_vtu(&path);
+    let vtu = read_vtu(&path).unwrap();
     assert_eq!((vtu.points, vtu.cells), (0, 0));
     assert!(vtu.array("v").1.is_empty());
     let missing = dir.join("no-such-dir").join("x.vtu");
@@ -355,7 +252,7 @@ fn vtu_overwrites_atomically() {
     let s = sample();
     write_vtu(&path, &s.points, &fields(&s)).unwrap();
     write_vtu(&path, &s.points[..2], &[]).unwrap();
-    assert_eq!(read_vtu(&path).points, 2);
+    assert_eq!(read_vtu(&path).unwrap().points, 2);
     let names: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name())

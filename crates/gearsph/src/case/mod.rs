@@ -802,13 +802,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn line_col_counts_from_one() {
-        assert_eq!(line_col("a\nbc", 3), (2, 2));
-        assert_eq!(line_col("abc", 0), (1, 1));
-        assert_eq!(line_col("é=x", 2), (1, 2));
-    }
-
-    #[test]
     fn steel_p_wave_speed_is_5936() {
         assert!(
             (Material::steel()
