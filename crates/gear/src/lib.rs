@@ -19,6 +19,7 @@ mod fitted;
 mod flank;
 mod gear;
 pub mod involute;
+mod offset_curve;
 mod outline;
 mod pair;
 mod particles;
