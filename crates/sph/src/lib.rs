@@ -18,6 +18,7 @@ pub mod material;
 pub mod math;
 pub mod neighbours;
 pub mod particles;
+mod setup;
 pub mod solver;
 pub mod timestep;
 pub mod total_lagrangian;

@@ -37,7 +37,8 @@ use crate::kernel::Kernel;
 use crate::math::{Matrix, Real, Vector};
 use crate::neighbours::NeighbourList;
 use crate::particles::Particles;
-use crate::solver::{BodyInfo, BodySetup, Simulation, Solver, SolverSettings};
+use crate::setup::{set_up, surface_state, Setup};
+use crate::solver::{BodyInfo, BodySetup, Simulation, SolverSettings};
 use crate::timestep::TimeStepControl;
 use deformation::{deformation_gradient_of, st_venant_kirchhoff, svk_energy_density};
 use forces::{internal_accelerations, TlForceInputs, TlForceSettings};
@@ -87,7 +88,7 @@ impl Default for TlSettings {
 /// Of [`SolverSettings`] it uses the spacing, smoothing ratio, Courant number, stress state, artificial
 /// viscosity and neighbour skin (of the contact search); `correction` is always on (the reference gradient is
 /// corrected), and the Jaumann rate, artificial stress and kernel-radius contact belong to the
-/// updated-Lagrangian [`Solver`] only.
+/// updated-Lagrangian [`crate::Solver`] only.
 pub struct TotalLagrangianSolver<K: Kernel, const D: usize> {
     settings: SolverSettings,
     tl: TlSettings,
@@ -126,9 +127,9 @@ pub struct TotalLagrangianSolver<K: Kernel, const D: usize> {
 }
 
 impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
-    /// Sets up a solver from the same settings and bodies as [`Solver::new`] (which validates them, builds the
-    /// bodies and orders the particles by cell), plus the TL settings. The initial positions are the reference
-    /// configuration.
+    /// Sets up a solver from the same settings and bodies as [`crate::Solver::new`] (the shared set-up validates
+    /// them, builds the bodies and orders the particles by cell), plus the TL settings. The initial positions are
+    /// the reference configuration.
     pub fn new(
         settings: SolverSettings,
         bodies: Vec<BodySetup<D>>,
@@ -146,14 +147,6 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             })
             .collect();
         let graded = given_spacing.iter().any(|&s| s != dx);
-        // The surface flags given; the lattice-based detection of the updated-Lagrangian set-up does not hold
-        // for graded particles (the consistency correction finds the rest by its kernel-gradient indicator).
-        let given_surface: Vec<bool> = bodies
-            .iter()
-            .flat_map(|b| {
-                (0..b.positions.len()).map(|k| b.surface.get(k).copied().unwrap_or(false))
-            })
-            .collect();
         if graded && bodies.len() > 1 && matches!(tl.contact, TlContact::Penalty(_)) {
             return Err(SphError::InvalidSetup(
                 "graded particles need the surface contact between bodies (the particle-pair penalty contact \
@@ -161,22 +154,29 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
                     .into(),
             ));
         }
-        let bodies = bodies
-            .into_iter()
-            .map(|b| BodySetup {
-                particle_spacings: Vec::new(),
-                ..b
-            })
-            .collect();
-        let Solver {
+        let Setup {
             settings,
             radii,
             bodies,
             sound_speed,
-            particles,
+            mut particles,
             mut clock,
-            ..
-        } = Solver::<K, D>::new(settings, bodies)?;
+            given_surface,
+        } = set_up::<K, D>(settings, &bodies)?;
+        // The surface layer (depths and normals, which the particle-pair penalty contact reads), from a list of
+        // the radius the updated-Lagrangian set-up uses.
+        let list = NeighbourList::build(
+            &particles.position,
+            radii.max_support::<K>() + settings.neighbour_skin * settings.spacing,
+        );
+        surface_state::<K, D>(
+            &mut particles,
+            &list,
+            &radii,
+            settings.spacing,
+            &given_surface,
+        );
+        drop(list);
         let n = particles.len();
         let reference = particles.position.clone();
         let volume0: Vec<Real> = (0..n).map(|i| particles.volume(i)).collect();
@@ -198,11 +198,9 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         let correction = reference_corrections(&reference, &volume0, &pairs);
         let gradient_sum = corrected_gradient_sums(&volume0, &pairs, &correction);
         let consistency = if graded {
-            let on_surface: Vec<bool> = particles
-                .original_index
-                .iter()
-                .map(|&o| given_surface[o as usize])
-                .collect();
+            // The flags given; the lattice-based detection does not hold for graded particles (the correction
+            // finds the rest by its kernel-gradient indicator).
+            let on_surface: Vec<bool> = given_surface.iter().map(|g| g.unwrap_or(false)).collect();
             consistency::consistency_vectors(&volume0, &smoothing, &pairs, &correction, &on_surface)
         } else {
             Vec::new()

@@ -1,0 +1,274 @@
+//! The set-up both formulations share: checks of the settings and bodies, the particles (masses from each
+//! particle's volume, cell order for memory locality), the kernel radii and the clock; and the surface layer of
+//! the initial configuration (flags, depths, outward normals).
+
+use crate::equations::constitutive::HookeConstants;
+use crate::equations::pair::KernelRadii;
+use crate::error::SphError;
+use crate::kernel::Kernel;
+use crate::material::StressState;
+use crate::math::{Real, Vector};
+use crate::neighbours::{CellGrid, NeighbourList};
+use crate::particles::Particles;
+use crate::solver::{BodyInfo, BodySetup, SolverSettings};
+use crate::timestep::TimeStepControl;
+use rayon::prelude::*;
+
+/// What [`set_up`] makes of the settings and bodies.
+pub(crate) struct Setup<const D: usize> {
+    /// The settings, the penalty contact's modulus filled in from the bodies.
+    pub settings: SolverSettings,
+    /// Kernel radii (the kernel-radius contact off when the penalty contact is on).
+    pub radii: KernelRadii,
+    /// The bodies.
+    pub bodies: Vec<BodyInfo>,
+    /// P-wave speed of each body, m/s.
+    pub sound_speed: Vec<Real>,
+    /// The particles of every body, in cell order.
+    pub particles: Particles<D>,
+    /// The time-step control at the smoothing length `radii.h`.
+    pub clock: TimeStepControl,
+    /// The surface flag given for each particle (cell order), if any.
+    pub given_surface: Vec<Option<bool>>,
+}
+
+/// Checks the settings and bodies and builds the particles; particles are reordered by cell for memory locality
+/// (see [`Particles::original_index`]).
+pub(crate) fn set_up<K: Kernel, const D: usize>(
+    settings: SolverSettings,
+    bodies: &[BodySetup<D>],
+) -> Result<Setup<D>, SphError> {
+    check_settings::<D>(&settings)?;
+    if bodies.len() > u16::MAX as usize {
+        return Err(SphError::InvalidSetup(format!(
+            "{} bodies; at most {} are supported",
+            bodies.len(),
+            u16::MAX
+        )));
+    }
+    let mut particles = Particles::<D>::default();
+    let mut infos = Vec::with_capacity(bodies.len());
+    for (b, body) in bodies.iter().enumerate() {
+        let n = body.positions.len();
+        if n == 0 {
+            return Err(SphError::InvalidSetup(format!(
+                "body `{}` has no particles",
+                body.name
+            )));
+        }
+        let lens = [
+            ("velocities", body.velocities.len()),
+            ("fixed flags", body.fixed.len()),
+            ("surface flags", body.surface.len()),
+            ("particle volumes", body.particle_volumes.len()),
+            ("particle spacings", body.particle_spacings.len()),
+        ];
+        for (what, len) in lens {
+            if len != 0 && len != n {
+                return Err(SphError::InvalidSetup(format!(
+                    "body `{}`: {len} {what} for {n} particles",
+                    body.name
+                )));
+            }
+        }
+        let mut sizes = body.particle_volumes.iter().chain(&body.particle_spacings);
+        if let Some(bad) = sizes.find(|v| !(v.is_finite() && **v > 0.0)) {
+            return Err(SphError::InvalidSetup(format!(
+                    "body `{}`: a particle volume or spacing of {bad}; each must be positive and finite",
+                    body.name
+                )));
+        }
+        let m = body.material;
+        let hooke = HookeConstants::of(&m, settings.stress_state);
+        infos.push(BodyInfo {
+            name: body.name.clone(),
+            material: m,
+            hooke,
+            sound_speed: m.p_wave_speed(settings.stress_state),
+        });
+        for k in 0..n {
+            let volume = body
+                .particle_volumes
+                .get(k)
+                .copied()
+                .unwrap_or(body.particle_volume);
+            let mass = m.density * volume;
+            let fixed = body.fixed.get(k).copied().unwrap_or(false);
+            let v = if fixed {
+                Vector::<D>::zeros()
+            } else {
+                body.velocities
+                    .get(k)
+                    .copied()
+                    .unwrap_or_else(Vector::<D>::zeros)
+            };
+            particles.push(body.positions[k], v, mass, m.density, b as u16, fixed);
+        }
+    }
+    let mut settings = settings;
+    settings.penalty = settings.penalty.map(|pc| {
+        pc.with_modulus_of(
+            infos
+                .iter()
+                .map(|b| b.material.density * b.sound_speed * b.sound_speed),
+        )
+    });
+    let mut radii = settings.radii();
+    if settings.penalty.is_some() {
+        // The penalty contact replaces the kernel-radius interaction between bodies.
+        radii.contact_cutoff = Real::NEG_INFINITY;
+    }
+    let given_surface: Vec<Option<bool>> = bodies
+        .iter()
+        .flat_map(|b| (0..b.positions.len()).map(move |k| b.surface.get(k).copied()))
+        .collect();
+    let order = CellGrid::new(&particles.position, radii.max_support::<K>()).sorted_order();
+    particles.permute(&order);
+    let given_surface: Vec<Option<bool>> =
+        order.iter().map(|&k| given_surface[k as usize]).collect();
+    let sound_speed = infos.iter().map(|b| b.sound_speed).collect();
+    let mut clock = TimeStepControl::new(settings.cfl, radii.h);
+    clock.set_floor_from(infos.iter().map(|b| b.sound_speed).fold(0.0, Real::max));
+    Ok(Setup {
+        settings,
+        radii,
+        bodies: infos,
+        sound_speed,
+        particles,
+        clock,
+        given_surface,
+    })
+}
+
+/// The surface layer of the initial configuration from `neighbours` (a list of at least the largest support):
+/// the given flags where there are, else [`detect_surface`]; each particle's depth below it ([`surface_depth`],
+/// capped at the support); outward normals ([`surface_normals`]).
+pub(crate) fn surface_state<K: Kernel, const D: usize>(
+    particles: &mut Particles<D>,
+    neighbours: &NeighbourList,
+    radii: &KernelRadii,
+    spacing: Real,
+    given_surface: &[Option<bool>],
+) {
+    let detected = detect_surface(particles, neighbours, spacing);
+    let surface: Vec<bool> = given_surface
+        .iter()
+        .zip(&detected)
+        .map(|(g, d)| g.unwrap_or(*d))
+        .collect();
+    particles.depth = surface_depth(particles, neighbours, &surface, radii.max_support::<K>());
+    particles.normal = surface_normals::<K, D>(particles, neighbours, radii.h);
+}
+
+/// Outward surface normals `n_i = -sum_j V_j grad_i W_ij / |...|` over the particle's own body (the kernel
+/// gradient sum vanishes inside a full support and points inwards near a surface); zero where the sum is
+/// below 1% of 1/h.
+pub(crate) fn surface_normals<K: Kernel, const D: usize>(
+    p: &Particles<D>,
+    nb: &NeighbourList,
+    h: Real,
+) -> Vec<Vector<D>> {
+    (0..p.len())
+        .into_par_iter()
+        .map(|i| {
+            let mut g = Vector::<D>::zeros();
+            for &j in nb.of(i) {
+                let j = j as usize;
+                if p.body[j] != p.body[i] {
+                    continue;
+                }
+                let x_ij = p.position[i] - p.position[j];
+                let r = x_ij.norm();
+                if r > 0.0 && r < K::SUPPORT * h {
+                    g += x_ij * (p.volume(j) * K::dw_dr::<D>(r, h) / r);
+                }
+            }
+            let len = g.norm();
+            if len * h > 1e-2 {
+                -g / len
+            } else {
+                Vector::<D>::zeros()
+            }
+        })
+        .collect()
+}
+
+/// Lattice neighbours within 1.5 dx of a particle inside a square (2D: 8) or cubic (3D: 18) lattice.
+fn interior_lattice_neighbours(dim: usize) -> usize {
+    if dim == 2 {
+        8
+    } else {
+        18
+    }
+}
+
+/// Marks the particles with fewer neighbours of their own body within 1.5 dx than a lattice particle inside
+/// the body has: the surface layer of a body sampled on a square or cubic lattice.
+pub(crate) fn detect_surface<const D: usize>(
+    p: &Particles<D>,
+    neighbours: &NeighbourList,
+    spacing: Real,
+) -> Vec<bool> {
+    let r2 = (1.5 * spacing).powi(2);
+    let full = interior_lattice_neighbours(D);
+    (0..p.len())
+        .into_par_iter()
+        .map(|i| {
+            let count = neighbours
+                .of(i)
+                .iter()
+                .filter(|&&j| {
+                    p.body[j as usize] == p.body[i]
+                        && (p.position[j as usize] - p.position[i]).norm_squared() < r2
+                })
+                .count();
+            count < full
+        })
+        .collect()
+}
+
+/// Distance of each particle to the nearest surface particle of its own body (0 on the surface), capped at `cap`.
+fn surface_depth<const D: usize>(
+    p: &Particles<D>,
+    neighbours: &NeighbourList,
+    surface: &[bool],
+    cap: Real,
+) -> Vec<Real> {
+    (0..p.len())
+        .into_par_iter()
+        .map(|i| {
+            if surface[i] {
+                return 0.0;
+            }
+            neighbours
+                .of(i)
+                .iter()
+                .map(|&j| j as usize)
+                .filter(|&j| surface[j] && p.body[j] == p.body[i])
+                .map(|j| (p.position[j] - p.position[i]).norm())
+                .fold(cap, Real::min)
+        })
+        .collect()
+}
+
+fn check_settings<const D: usize>(s: &SolverSettings) -> Result<(), SphError> {
+    let bad = |what: &str| Err(SphError::InvalidSetup(what.to_string()));
+    if !(2..=3).contains(&D) {
+        return bad("the solver runs in 2 or 3 dimensions");
+    }
+    if !(s.spacing > 0.0 && s.spacing.is_finite()) {
+        return bad("spacing must be positive");
+    }
+    if !(s.smoothing_ratio > 0.0
+        && s.contact_radius > 0.0
+        && s.cfl > 0.0
+        && s.cfl <= 1.0
+        && s.neighbour_skin >= 0.0)
+    {
+        return bad("smoothing ratio, contact support and skin must be positive and 0 < cfl <= 1");
+    }
+    if (D == 3) != (s.stress_state == StressState::ThreeD) {
+        return bad("3D runs use StressState::ThreeD and 2D runs plane strain or plane stress");
+    }
+    Ok(())
+}
