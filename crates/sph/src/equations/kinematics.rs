@@ -10,6 +10,7 @@
 //! Density: without correction the paper's continuity sum `drho_i/dt = sum_j m_j (v_i - v_j) . grad_i W_ij`;
 //! with it `drho_i/dt = -rho_i tr(L_i)`, the same equation with the corrected divergence.
 
+use super::eq9::{continuity_term, correction_moment_term, velocity_gradient_term};
 use super::pair_cache::PairCache;
 use super::FieldsView;
 use crate::kernel::Kernel;
@@ -75,9 +76,9 @@ pub fn kinematics_of<K: Kernel, const D: usize>(
             continue;
         }
         let v_j = f.mass[j] / f.density[j];
-        m -= (x_ij * v_j) * p.grad_w.transpose();
-        g -= (v_ij * v_j) * p.grad_w.transpose();
-        continuity += f.mass[j] * v_ij.dot(&p.grad_w);
+        m += correction_moment_term(v_j, &x_ij, &p.grad_w);
+        g += velocity_gradient_term(v_j, &v_ij, &p.grad_w);
+        continuity += continuity_term(f.mass[j], &v_ij, &p.grad_w);
     }
     if correct {
         if let Some(b) = try_inverse(&m, MIN_CORRECTION_DETERMINANT) {

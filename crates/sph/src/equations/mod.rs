@@ -5,6 +5,7 @@
 
 pub mod artificial_stress;
 pub mod constitutive;
+pub mod eq9;
 pub mod kinematics;
 pub mod momentum;
 pub mod pair;

@@ -8,6 +8,7 @@
 //! [`super::kinematics::contact_pair_active`]): contact transmits compression and shear, never tension.
 
 use super::artificial_stress::ArtificialStress;
+use super::eq9::stress_term;
 use super::kinematics::Kinematics;
 use super::pair::KernelRadii;
 use super::pair_cache::PairCache;
@@ -72,7 +73,7 @@ pub fn acceleration_of<K: Kernel, const D: usize>(
         let same = f.body[j] == b_i;
         let x_ij = x_i - f.position[j];
         let rho_j = f.density[j];
-        let mut a = (s_i + inp.scaled_stress[j]) * p.grad_w;
+        let mut a = stress_term(&s_i, &inp.scaled_stress[j], &p.grad_w);
         if let (true, Some(art)) = (same, s.artificial_stress) {
             if !inp.artificial_stress.is_empty() {
                 let fr = kernel_ratio_power(p.w / w_dx, art.exponent);
