@@ -166,7 +166,7 @@ pub fn solver_settings(case: &Case) -> AppResult<SolverSettings> {
             epsilon: a.epsilon,
             exponent: a.exponent,
         }),
-        neighbour_skin: 0.2,
+        neighbour_skin: sph::solver::DEFAULT_NEIGHBOUR_SKIN,
         penalty: (s.formulation == Formulation::UpdatedLagrangian
             && s.contact == ContactModel::Penalty)
             .then(|| penalty_settings(case)),

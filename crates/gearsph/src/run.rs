@@ -1,7 +1,7 @@
 //! The run loop: builds the model, steps the solver, has the outputs recorded ([`crate::record`]) and written,
 //! and writes checkpoints, the summary and the figures (docs/architecture.md, "Outputs").
 
-use crate::case::{Case, Dimension, Formulation, KernelChoice};
+use crate::case::{Case, CaseChoice, Dimension, Formulation, KernelChoice};
 use crate::checkpoint as ckpt;
 use crate::failure::{
     interpenetration, solver_failure, surface_interpenetration, Failure, INTERPENETRATION_SPACINGS,
@@ -198,8 +198,8 @@ fn describe_formulation<K: Kernel, const D: usize>(case: &Case) -> AppResult<Str
 pub trait RunSolver<const D: usize>: Simulation<D> + Sized {
     /// The solver's complete state at a step boundary.
     type State: Clone;
-    /// The case-file name of the formulation (`solver.formulation`).
-    const FORMULATION: &'static str;
+    /// The formulation (`solver.formulation`).
+    const FORMULATION: Formulation;
     /// The solver for `model`.
     fn build(model: &Model<D>) -> Result<Self, SphError>;
     /// The state at the current step boundary.
@@ -218,7 +218,7 @@ pub trait RunSolver<const D: usize>: Simulation<D> + Sized {
 
 impl<K: Kernel, const D: usize> RunSolver<D> for Solver<K, D> {
     type State = SolverCheckpoint<D>;
-    const FORMULATION: &'static str = "updated_lagrangian";
+    const FORMULATION: Formulation = Formulation::UpdatedLagrangian;
     fn build(model: &Model<D>) -> Result<Self, SphError> {
         Solver::new(model.settings.clone(), model.bodies.clone())
     }
@@ -244,7 +244,7 @@ impl<K: Kernel, const D: usize> RunSolver<D> for Solver<K, D> {
 
 impl<K: Kernel, const D: usize> RunSolver<D> for TotalLagrangianSolver<K, D> {
     type State = TlCheckpoint<D>;
-    const FORMULATION: &'static str = "total_lagrangian";
+    const FORMULATION: Formulation = Formulation::TotalLagrangian;
     fn build(model: &Model<D>) -> Result<Self, SphError> {
         TotalLagrangianSolver::new(
             model.settings.clone(),
@@ -301,7 +301,7 @@ fn describe<S: RunSolver<D>, const D: usize>(case: &Case) -> AppResult<String> {
     ));
     s.push_str(&format!(
         "formulation: {}, contact: {}\n",
-        S::FORMULATION,
+        S::FORMULATION.name(),
         contact_name(case)
     ));
     for (b, setup) in model.bodies.iter().enumerate() {
@@ -633,7 +633,7 @@ fn run_model<S: RunSolver<D>, const D: usize>(
         "dimension": D,
         "kernel": kernel_name,
         "scheme": case.solver.scheme.name(),
-        "formulation": S::FORMULATION,
+        "formulation": S::FORMULATION.name(),
         "contact": contact_name(case),
         "spacing_m": case.discretization.spacing,
         "particles": n,

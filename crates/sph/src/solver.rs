@@ -34,6 +34,10 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
 
+/// Default neighbour-list skin, in spacings: the list holds pairs up to the support plus this, and is rebuilt
+/// when a particle has moved half of it.
+pub const DEFAULT_NEIGHBOUR_SKIN: Real = 0.2;
+
 /// Numerical settings of a run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SolverSettings {
@@ -74,16 +78,9 @@ impl SolverSettings {
             stress_state: StressState::PlaneStrain,
             correction: true,
             jaumann: true,
-            viscosity: Some(ArtificialViscosity {
-                alpha: 1.0,
-                beta: 1.0,
-                epsilon: 0.01,
-            }),
-            artificial_stress: Some(ArtificialStress {
-                epsilon: 0.3,
-                exponent: 4.0,
-            }),
-            neighbour_skin: 0.2,
+            viscosity: Some(ArtificialViscosity::DEFAULT),
+            artificial_stress: Some(ArtificialStress::MONAGHAN),
+            neighbour_skin: DEFAULT_NEIGHBOUR_SKIN,
             penalty: None,
         }
     }

@@ -14,6 +14,9 @@
 //! Coordinates are [`Point`]s, `[f64; 3]` in metres; in 2D the third component is zero. Angular velocities are
 //! [`Point`]s too (rad/s); in 2D only the z component is used.
 
+mod choices;
+use sph::equations::artificial_stress::ArtificialStress as SolverArtificialStress;
+use sph::equations::viscosity::ArtificialViscosity as SolverViscosity;
 pub mod embedded;
 mod geometry;
 mod keys;
@@ -24,6 +27,7 @@ mod reader;
 mod resolved;
 mod validate;
 
+pub use choices::CaseChoice;
 use problem::syntax_problem;
 pub use problem::{CaseError, Problem};
 use std::path::{Path, PathBuf};
@@ -173,17 +177,6 @@ pub enum ContactModel {
     Surface,
 }
 
-impl ContactModel {
-    /// The name in case files.
-    pub fn name(self) -> &'static str {
-        match self {
-            ContactModel::KernelRadius => "kernel_radius",
-            ContactModel::Penalty => "penalty",
-            ContactModel::Surface => "surface",
-        }
-    }
-}
-
 /// A set of numerical choices made together (`solver.scheme`); keys a case sets explicitly override it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Scheme {
@@ -230,14 +223,6 @@ impl Scheme {
             },
         }
     }
-
-    /// The name in case files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Scheme::Recommended => "recommended",
-            Scheme::Paper => "paper",
-        }
-    }
 }
 
 /// Kernel correction at truncated supports.
@@ -277,6 +262,12 @@ pub struct ArtificialStress {
     /// `exponent`: n in f_ij^n, > 0. Default 4.
     pub exponent: f64,
 }
+
+/// The artificial stress of `solver.artificial_stress = true`: the solver's default (Monaghan 2000).
+pub const DEFAULT_ARTIFICIAL_STRESS: ArtificialStress = ArtificialStress {
+    epsilon: SolverArtificialStress::MONAGHAN.epsilon,
+    exponent: SolverArtificialStress::MONAGHAN.exponent,
+};
 
 /// Penalty contact between bodies (`solver.contact = "penalty"`, and always with the total-Lagrangian
 /// formulation): a spring and dashpot on every pair of particles of different bodies closer than
@@ -669,15 +660,12 @@ impl Case {
                 correction: Correction::Cspm,
                 stress_rate: StressRate::Jaumann,
                 artificial_viscosity: ArtificialViscosity {
-                    alpha: 1.0,
-                    beta: 1.0,
-                    epsilon: 0.01,
+                    alpha: SolverViscosity::DEFAULT.alpha,
+                    beta: SolverViscosity::DEFAULT.beta,
+                    epsilon: SolverViscosity::DEFAULT.epsilon,
                 },
-                artificial_stress: Some(ArtificialStress {
-                    epsilon: 0.3,
-                    exponent: 4.0,
-                }),
-                hourglass: 1.0,
+                artificial_stress: Some(DEFAULT_ARTIFICIAL_STRESS),
+                hourglass: sph::total_lagrangian::DEFAULT_HOURGLASS,
                 penalty: PenaltyContact {
                     stiffness_scale: 1.0,
                     damping: 1.0,

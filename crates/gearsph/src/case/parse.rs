@@ -1,6 +1,7 @@
 //! Typing a parsed TOML document into a [`Case`]: the schema of the case file. Each section's reader asks for its
 //! keys; unknown keys, wrong types, vector lengths and shape names are reported here, ranges in `validate`.
 
+use super::choices::CaseChoice;
 use super::keys::{elsewhere, shape_key_hint, SECTION_KEYS, SHAPES_2D, SHAPES_3D, SHAPE_KEYS};
 use super::reader::{quote, suggest, Invalid, TableReader};
 use super::*;
@@ -132,12 +133,7 @@ fn domain(p: &mut Vec<Problem>, t: &mut TableReader) -> (Domain, Option<usize>) 
         }
         Err(Invalid) => (Dimension::Two, None),
     };
-    let plane = t.choice(
-        p,
-        "plane",
-        &[("strain", Plane::Strain), ("stress", Plane::Stress)],
-        Plane::Strain,
-    );
+    let plane = t.choice(p, "plane", Plane::CHOICES, Plane::Strain);
     if dimension == Dimension::Three && t.has("plane") {
         p.push(Problem::new(
             t.key("plane"),
@@ -156,15 +152,7 @@ fn discretization(p: &mut Vec<Problem>, t: &mut TableReader, d: &Discretization)
     Discretization {
         spacing: t.number_or(p, "spacing", d.spacing),
         smoothing_ratio: t.number_or(p, "smoothing_ratio", d.smoothing_ratio),
-        kernel: t.choice(
-            p,
-            "kernel",
-            &[
-                ("cubic_spline", KernelChoice::CubicSpline),
-                ("wendland_c2", KernelChoice::WendlandC2),
-            ],
-            d.kernel,
-        ),
+        kernel: t.choice(p, "kernel", KernelChoice::CHOICES, d.kernel),
         contact_radius: t.number_or(p, "contact_radius", d.contact_radius),
         surface_spacing: t
             .number(p, "surface_spacing")
@@ -183,48 +171,18 @@ fn solver(
 ) -> SolverSettings {
     let end_time = t.number_or(p, "end_time", d.end_time);
     let cfl = t.number_or(p, "cfl", d.cfl);
-    let scheme = t.choice(
-        p,
-        "scheme",
-        &[
-            ("recommended", Scheme::Recommended),
-            ("paper", Scheme::Paper),
-        ],
-        d.scheme,
-    );
+    let scheme = t.choice(p, "scheme", Scheme::CHOICES, d.scheme);
     let by_scheme = scheme.choices(dimension);
     let formulation = t.choice(
         p,
         "formulation",
-        &[
-            ("updated_lagrangian", Formulation::UpdatedLagrangian),
-            ("total_lagrangian", Formulation::TotalLagrangian),
-        ],
+        Formulation::CHOICES,
         by_scheme.formulation,
     );
-    let contact = t.choice(
-        p,
-        "contact",
-        &[
-            ("kernel_radius", ContactModel::KernelRadius),
-            ("penalty", ContactModel::Penalty),
-            ("surface", ContactModel::Surface),
-        ],
-        by_scheme.contact,
-    );
+    let contact = t.choice(p, "contact", ContactModel::CHOICES, by_scheme.contact);
     let friction = t.number_or(p, "friction", d.friction);
-    let correction = t.choice(
-        p,
-        "correction",
-        &[("cspm", Correction::Cspm), ("none", Correction::None)],
-        d.correction,
-    );
-    let stress_rate = t.choice(
-        p,
-        "stress_rate",
-        &[("jaumann", StressRate::Jaumann), ("none", StressRate::None)],
-        d.stress_rate,
-    );
+    let correction = t.choice(p, "correction", Correction::CHOICES, d.correction);
+    let stress_rate = t.choice(p, "stress_rate", StressRate::CHOICES, d.stress_rate);
 
     let av = d.artificial_viscosity;
     let artificial_viscosity = match t.table(p, "artificial_viscosity") {
@@ -240,10 +198,7 @@ fn solver(
         _ => av,
     };
 
-    let default_as = ArtificialStress {
-        epsilon: 0.3,
-        exponent: 4.0,
-    };
+    let default_as = DEFAULT_ARTIFICIAL_STRESS;
     let artificial_stress = match t.value("artificial_stress") {
         None | Some(Value::Boolean(true)) => Some(default_as),
         Some(Value::Boolean(false)) => None,
@@ -492,12 +447,7 @@ fn gear_pair(p: &mut Vec<Problem>, t: &mut TableReader, layers_default: u32) -> 
     let driven = DrivenSpec {
         teeth: tooth_count(p, &mut dn, d.driven.teeth),
         profile_shift: dn.number_or(p, "profile_shift", d.driven.profile_shift),
-        fixed: dn.choice(
-            p,
-            "fixed",
-            &[("rim", DrivenFixed::Rim), ("none", DrivenFixed::None)],
-            d.driven.fixed,
-        ),
+        fixed: dn.choice(p, "fixed", DrivenFixed::CHOICES, d.driven.fixed),
     };
     dn.finish(p, &|k| {
         (k == "speed_rpm").then(|| {

@@ -93,15 +93,7 @@ pub(super) fn write(case: &Case, header_comment: &str) -> String {
         number(d.smoothing_ratio),
         "h = smoothing_ratio * dx",
     );
-    let kernel = match d.kernel {
-        KernelChoice::CubicSpline => "cubic_spline",
-        KernelChoice::WendlandC2 => "wendland_c2",
-    };
-    o.key(
-        "kernel",
-        string(kernel),
-        "\"cubic_spline\" | \"wendland_c2\"",
-    );
+    o.key("kernel", string(d.kernel.name()), &KernelChoice::allowed());
     o.key(
         "contact_radius",
         number(d.contact_radius),
@@ -132,37 +124,33 @@ pub(super) fn write(case: &Case, header_comment: &str) -> String {
     o.key(
         "scheme",
         string(s.scheme.name()),
-        "\"recommended\" | \"paper\"; the keys below override it",
+        &format!("{}; the keys below override it", Scheme::allowed()),
     );
-    let formulation = match s.formulation {
-        Formulation::UpdatedLagrangian => "updated_lagrangian",
-        Formulation::TotalLagrangian => "total_lagrangian",
-    };
     o.key(
         "formulation",
-        string(formulation),
-        "\"updated_lagrangian\" | \"total_lagrangian\"",
+        string(s.formulation.name()),
+        &Formulation::allowed(),
     );
     o.key(
         "contact",
         string(s.contact.name()),
-        "\"surface\" | \"penalty\" | \"kernel_radius\"",
+        &ContactModel::allowed(),
     );
     o.key(
         "friction",
         number(s.friction),
         "Coulomb coefficient of the surface contact",
     );
-    let correction = match s.correction {
-        Correction::Cspm => "cspm",
-        Correction::None => "none",
-    };
-    o.key("correction", string(correction), "\"cspm\" | \"none\"");
-    let rate = match s.stress_rate {
-        StressRate::Jaumann => "jaumann",
-        StressRate::None => "none",
-    };
-    o.key("stress_rate", string(rate), "\"jaumann\" | \"none\"");
+    o.key(
+        "correction",
+        string(s.correction.name()),
+        &Correction::allowed(),
+    );
+    o.key(
+        "stress_rate",
+        string(s.stress_rate.name()),
+        &StressRate::allowed(),
+    );
     let av = &s.artificial_viscosity;
     o.key(
         "artificial_viscosity",

@@ -16,6 +16,14 @@ pub struct ArtificialStress {
     pub exponent: Real,
 }
 
+impl ArtificialStress {
+    /// Monaghan's (2000) values, the default: epsilon = 0.3, n = 4.
+    pub const MONAGHAN: ArtificialStress = ArtificialStress {
+        epsilon: 0.3,
+        exponent: 4.0,
+    };
+}
+
 /// The artificial stress tensor R of a particle (already divided by rho^2).
 #[inline]
 pub fn artificial_stress_tensor<const D: usize>(

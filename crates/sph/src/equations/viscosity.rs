@@ -15,6 +15,15 @@ pub struct ArtificialViscosity {
     pub epsilon: Real,
 }
 
+impl ArtificialViscosity {
+    /// The default: alpha = beta = 1, epsilon = 0.01 (Monaghan 1992).
+    pub const DEFAULT: ArtificialViscosity = ArtificialViscosity {
+        alpha: 1.0,
+        beta: 1.0,
+        epsilon: 0.01,
+    };
+}
+
 /// Pi_ij = (-alpha c_ij mu_ij + beta mu_ij^2) / rho_ij for approaching pairs (v_ij . x_ij < 0), else 0, with
 /// `mu_ij = h v_ij . x_ij / (r^2 + epsilon h^2)`. Pi_ij >= 0: it enters the momentum equation as an extra pressure,
 /// `dv_i/dt -= m_j Pi_ij grad_i W_ij`, and so only ever removes kinetic energy.

@@ -1,0 +1,123 @@
+//! The names of the case keys that take one of a closed set of values: one table per type, which the reader,
+//! the resolved case and the outputs all use.
+
+use super::{
+    ContactModel, Correction, DrivenFixed, Formulation, KernelChoice, Plane, Scheme, StressRate,
+};
+
+/// A value a case key names: `CHOICES` lists every value with its name in case files.
+pub trait CaseChoice: Copy + PartialEq + 'static {
+    /// Every value and its name.
+    const CHOICES: &'static [(&'static str, Self)];
+
+    /// The name in case files.
+    fn name(self) -> &'static str {
+        Self::CHOICES
+            .iter()
+            .find(|(_, v)| *v == self)
+            .map_or("?", |(n, _)| n)
+    }
+
+    /// The names, quoted and separated by " | ", for messages and the resolved case.
+    fn allowed() -> String {
+        Self::CHOICES
+            .iter()
+            .map(|(n, _)| format!("\"{n}\""))
+            .collect::<Vec<_>>()
+            .join(" | ")
+    }
+}
+
+// The two that the outputs name, also as inherent methods (no trait import needed).
+impl ContactModel {
+    /// The name in case files.
+    pub fn name(self) -> &'static str {
+        CaseChoice::name(self)
+    }
+}
+
+impl Scheme {
+    /// The name in case files.
+    pub fn name(self) -> &'static str {
+        CaseChoice::name(self)
+    }
+}
+
+impl CaseChoice for Plane {
+    const CHOICES: &'static [(&'static str, Self)] =
+        &[("strain", Plane::Strain), ("stress", Plane::Stress)];
+}
+
+impl CaseChoice for KernelChoice {
+    const CHOICES: &'static [(&'static str, Self)] = &[
+        ("cubic_spline", KernelChoice::CubicSpline),
+        ("wendland_c2", KernelChoice::WendlandC2),
+    ];
+}
+
+impl CaseChoice for Scheme {
+    const CHOICES: &'static [(&'static str, Self)] = &[
+        ("recommended", Scheme::Recommended),
+        ("paper", Scheme::Paper),
+    ];
+}
+
+impl CaseChoice for Formulation {
+    const CHOICES: &'static [(&'static str, Self)] = &[
+        ("updated_lagrangian", Formulation::UpdatedLagrangian),
+        ("total_lagrangian", Formulation::TotalLagrangian),
+    ];
+}
+
+impl CaseChoice for ContactModel {
+    const CHOICES: &'static [(&'static str, Self)] = &[
+        ("kernel_radius", ContactModel::KernelRadius),
+        ("penalty", ContactModel::Penalty),
+        ("surface", ContactModel::Surface),
+    ];
+}
+
+impl CaseChoice for Correction {
+    const CHOICES: &'static [(&'static str, Self)] =
+        &[("cspm", Correction::Cspm), ("none", Correction::None)];
+}
+
+impl CaseChoice for StressRate {
+    const CHOICES: &'static [(&'static str, Self)] =
+        &[("jaumann", StressRate::Jaumann), ("none", StressRate::None)];
+}
+
+impl CaseChoice for DrivenFixed {
+    const CHOICES: &'static [(&'static str, Self)] =
+        &[("rim", DrivenFixed::Rim), ("none", DrivenFixed::None)];
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names_are_distinct_and_round_trip<T: CaseChoice + std::fmt::Debug>() {
+        for (i, (name, value)) in T::CHOICES.iter().enumerate() {
+            assert_eq!(value.name(), *name, "{value:?}");
+            assert!(T::CHOICES[i + 1..]
+                .iter()
+                .all(|(n, v)| n != name && v != value));
+        }
+    }
+
+    #[test]
+    fn every_table_round_trips() {
+        names_are_distinct_and_round_trip::<Plane>();
+        names_are_distinct_and_round_trip::<KernelChoice>();
+        names_are_distinct_and_round_trip::<Scheme>();
+        names_are_distinct_and_round_trip::<Formulation>();
+        names_are_distinct_and_round_trip::<ContactModel>();
+        names_are_distinct_and_round_trip::<Correction>();
+        names_are_distinct_and_round_trip::<StressRate>();
+        names_are_distinct_and_round_trip::<DrivenFixed>();
+        assert_eq!(
+            ContactModel::allowed(),
+            "\"kernel_radius\" | \"penalty\" | \"surface\""
+        );
+    }
+}
