@@ -280,12 +280,31 @@ fn convergence_section(a: &ReproduceArgs, out: &std::path::Path) -> AppResult<St
             root * 1e-6
         );
     }
-    let order = |f: &dyn Fn(usize) -> f64| ((f(1) - f(0)) / (f(2) - f(1))).abs().log2();
+    // The observed order log2(e1 / e2) of the changes e1, e2 between successive spacings; none unless they
+    // shrink without changing sign.
+    let order = |f: &dyn Fn(usize) -> f64| -> String {
+        let (e1, e2) = (f(1) - f(0), f(2) - f(1));
+        if e1 * e2 > 0.0 && e2.abs() < e1.abs() {
+            format!("{:.2}", (e1 / e2).log2())
+        } else {
+            format!(
+                "none (changes of {:+.2}% and {:+.2}%)",
+                100.0 * e1 / f(0),
+                100.0 * e2 / f(1)
+            )
+        }
+    };
     let _ = writeln!(
         s,
-        "\nObserved order of convergence (spacings halved): peak contact force {:.2}, peak root stress {:.2}.",
+        "\nObserved order of convergence (spacings halved): peak contact force {}, peak root stress {}.",
         order(&|k| rows[k].3),
         order(&|k| rows[k].6)
+    );
+    s.push_str(
+        "\nWith graded surfaces the contact is resolved, and it stiffens with the load as a 2D Hertz contact does \
+         (the approach grows as F ln(1/b), the half-width b as sqrt(F)): the contact force and the root stress \
+         rise faster than the speed, and their rows are not expected to scale with it as they do on the uniform \
+         lattice (docs/validation.md, \"Graded gear surfaces\").\n",
     );
     Ok(s)
 }
