@@ -37,8 +37,9 @@ pub struct TlForceInputs<'a, const D: usize> {
     pub body: &'a [u16],
     /// P-wave speed of each body, m/s.
     pub sound_speed: &'a [Real],
-    /// Smoothing length h of each particle, m; a pair's is the mean `h_ij = (h_i + h_j) / 2`.
-    pub smoothing: &'a [Real],
+    /// Smoothing length h of each particle where they differ (graded particles), m; a pair's is the mean
+    /// `h_ij = (h_i + h_j) / 2`. `None`: [`TlForceSettings::h`] for all.
+    pub smoothing: Option<&'a [Real]>,
     /// The zeroth-order consistency vectors of a graded model ([`super::consistency`]), if any.
     pub consistency: Option<&'a [Vector<D>]>,
     /// The hourglass moments of this configuration, if the control is on.
@@ -48,6 +49,8 @@ pub struct TlForceInputs<'a, const D: usize> {
 /// Settings of the internal-force stage.
 #[derive(Clone, Copy, Debug)]
 pub struct TlForceSettings {
+    /// The smoothing length of a uniform model, m.
+    pub h: Real,
     /// Artificial viscosity, if on.
     pub viscosity: Option<ArtificialViscosity>,
 }
@@ -64,7 +67,7 @@ pub fn internal_acceleration_of<K: Kernel, const D: usize>(
     let pb_i = inp.pk1_corrected[i];
     let v0_i = inp.volume0[i];
     let c = inp.sound_speed[b_i];
-    let h_i = inp.smoothing[i];
+    let h_i = inp.smoothing.map_or(s.h, |h| h[i]);
     let mut force = inp
         .hourglass
         .map_or(Vector::<D>::zeros(), |hg| hg.own_force(i));
@@ -81,7 +84,7 @@ pub fn internal_acceleration_of<K: Kernel, const D: usize>(
         if let Some(av) = &s.viscosity {
             let x_ji = inp.position[j] - x_i;
             let r = x_ji.norm();
-            let h_ij = 0.5 * (h_i + inp.smoothing[j]);
+            let h_ij = inp.smoothing.map_or(s.h, |h| 0.5 * (h_i + h[j]));
             if r > 0.0 && r < K::SUPPORT * h_ij {
                 let x_ij = -x_ji;
                 let v_ij = v_i - inp.velocity[j];

@@ -474,11 +474,12 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             pk1_corrected: &self.pk1_corrected,
             body: &p.body,
             sound_speed: &self.sound_speed,
-            smoothing: &self.smoothing,
+            smoothing: (self.smoothing_min < self.radii.h).then_some(&self.smoothing[..]),
             consistency: (!self.consistency.is_empty()).then_some(&self.consistency[..]),
             hourglass: (self.tl.hourglass > 0.0).then_some(&moments),
         };
         let settings = TlForceSettings {
+            h: self.radii.h,
             viscosity: self.settings.viscosity,
         };
         internal_accelerations::<K, D>(&inputs, &self.pairs, &settings, &mut self.internal);
