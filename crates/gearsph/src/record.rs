@@ -209,7 +209,7 @@ impl<const D: usize> Recorder<D> {
         row.extend([
             distance,
             width,
-            solver.hourglass_energy(),
+            solver.stabilisation_energy(),
             solver.max_contact_pressure(),
         ]);
         row.extend(fillets.iter().map(|f| root_stress(solver, f)));

@@ -1,6 +1,6 @@
 //! Whole-model and per-body quantities: stress extremes, energies, momentum, centre-of-mass velocity.
 
-use crate::equations::constitutive::{invariants, von_mises};
+use crate::equations::constitutive::von_mises;
 use crate::math::{Real, Vector};
 use crate::neighbours::CellGrid;
 use crate::solver::Simulation;
@@ -18,7 +18,7 @@ pub struct BodyStats<const D: usize> {
     pub min_sigma_xx: Real,
     /// Kinetic energy sum m v^2 / 2, J.
     pub kinetic_energy: Real,
-    /// Strain energy sum V w(sigma), J.
+    /// Strain energy as the formulation defines it ([`Simulation::strain_energies`]), J.
     pub strain_energy: Real,
     /// Total mass, kg.
     pub mass: Real,
@@ -36,14 +36,15 @@ impl<const D: usize> BodyStats<D> {
 /// Per-body statistics of the current state.
 pub fn body_stats<const D: usize>(solver: &impl Simulation<D>) -> Vec<BodyStats<D>> {
     let p = solver.particles();
+    let strain = solver.strain_energies();
     let mut out: Vec<BodyStats<D>> = (0..solver.bodies().len())
-        .map(|_| BodyStats {
+        .map(|b| BodyStats {
             max_von_mises: 0.0,
             max_von_mises_position: Vector::<D>::zeros(),
             max_sigma_xx: Real::NEG_INFINITY,
             min_sigma_xx: Real::INFINITY,
             kinetic_energy: 0.0,
-            strain_energy: 0.0,
+            strain_energy: strain[b],
             mass: 0.0,
             momentum: Vector::<D>::zeros(),
         })
@@ -59,8 +60,6 @@ pub fn body_stats<const D: usize>(solver: &impl Simulation<D>) -> Vec<BodyStats<
         s.max_sigma_xx = s.max_sigma_xx.max(p.stress[i][(0, 0)]);
         s.min_sigma_xx = s.min_sigma_xx.min(p.stress[i][(0, 0)]);
         s.kinetic_energy += 0.5 * p.mass[i] * p.velocity[i].norm_squared();
-        let (ss, tr) = invariants(&p.stress[i], p.stress_zz[i]);
-        s.strain_energy += p.volume(i) * solver.bodies()[b].material.strain_energy_density(ss, tr);
         s.mass += p.mass[i];
         s.momentum += p.velocity[i] * p.mass[i];
     }

@@ -11,7 +11,7 @@
 //! Fixed particles keep zero velocity and their positions; their stress is computed like any other.
 
 use crate::equations::artificial_stress::{artificial_stress_tensor, ArtificialStress};
-use crate::equations::constitutive::{stress_rate, HookeConstants};
+use crate::equations::constitutive::{invariants, stress_rate, HookeConstants};
 use crate::equations::kinematics::{kinematics, Kinematics};
 use crate::equations::momentum::{
     accelerations, scaled_stresses, Acceleration, MomentumInputs, MomentumSettings,
@@ -588,9 +588,22 @@ pub trait Simulation<const D: usize> {
     fn nominal_dt(&self) -> Real;
     /// Which particles felt a force from another body in the last step.
     fn in_contact(&self) -> Vec<bool>;
-    /// Energy held by the hourglass control, J (J/m in 2D): part of the conserved total of a formulation whose
-    /// hourglass control has a potential; 0 for one without hourglass control.
-    fn hourglass_energy(&self) -> Real {
+    /// Strain energy of each body as the formulation defines it, J (J/m in 2D). By default the linear elastic
+    /// `sum_i V_i w(sigma_i)` of the particles' stresses (the updated-Lagrangian formulation's Hooke law); the
+    /// total-Lagrangian formulation gives its St Venant-Kirchhoff energy `sum_i V0_i w(F_i)`.
+    fn strain_energies(&self) -> Vec<Real> {
+        let p = self.particles();
+        let mut out = vec![0.0; self.bodies().len()];
+        for i in 0..p.len() {
+            let b = p.body[i] as usize;
+            let (ss, tr) = invariants(&p.stress[i], p.stress_zz[i]);
+            out[b] += p.volume(i) * self.bodies()[b].material.strain_energy_density(ss, tr);
+        }
+        out
+    }
+    /// Energy held by a formulation's stabilisation (the total-Lagrangian hourglass control), J (J/m in 2D): part
+    /// of the conserved total where the stabilisation has a potential; 0 for a formulation without one.
+    fn stabilisation_energy(&self) -> Real {
         0.0
     }
     /// Largest normal contact pressure of the last evaluation, Pa: the surface contact's traction, or for the

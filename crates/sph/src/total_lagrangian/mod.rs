@@ -731,8 +731,11 @@ impl<K: Kernel, const D: usize> Simulation<D> for TotalLagrangianSolver<K, D> {
             .map(|c| *c != Vector::<D>::zeros())
             .collect()
     }
-    fn hourglass_energy(&self) -> Real {
-        TotalLagrangianSolver::hourglass_energy(self).iter().sum()
+    fn strain_energies(&self) -> Vec<Real> {
+        self.strain_energy()
+    }
+    fn stabilisation_energy(&self) -> Real {
+        self.hourglass_energy().iter().sum()
     }
     fn max_contact_pressure(&self) -> Real {
         TotalLagrangianSolver::max_contact_pressure(self)
