@@ -14,6 +14,17 @@ pub const EXIT_INTERRUPTED: i32 = 130;
 pub enum AppError {
     /// The input is wrong: the message names the key or flag, the value and what is allowed.
     BadInput(String),
+    /// The case file is wrong: every problem found, each with its key, value and what is allowed.
+    Case(crate::case::CaseError),
+    /// A gear or gear pair cannot be made from the parameters; `context` names the case key or flag.
+    Gear {
+        /// The case key or flag of the gear (empty: none to name).
+        context: String,
+        /// What the geometry refused.
+        source: gear::GearError,
+    },
+    /// The solver refused the model it was given (settings or bodies it cannot run).
+    Setup(sph::SphError),
     /// The simulation failed while running; the message says what, where and when.
     SimulationFailed(String),
     /// Reading or writing a file failed.
@@ -44,7 +55,10 @@ impl AppError {
     /// The process exit code for this error.
     pub fn exit_code(&self) -> i32 {
         match self {
-            AppError::BadInput(_) => EXIT_BAD_INPUT,
+            AppError::BadInput(_)
+            | AppError::Case(_)
+            | AppError::Gear { .. }
+            | AppError::Setup(_) => EXIT_BAD_INPUT,
             // A file that cannot be read or written is the user's input or environment.
             AppError::Io { .. } => EXIT_BAD_INPUT,
             AppError::SimulationFailed(_) => EXIT_SIMULATION_FAILED,
@@ -57,6 +71,10 @@ impl fmt::Display for AppError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             AppError::BadInput(m) => write!(f, "{m}"),
+            AppError::Case(e) => write!(f, "{e}"),
+            AppError::Gear { context, source } if context.is_empty() => write!(f, "{source}"),
+            AppError::Gear { context, source } => write!(f, "{context}: {source}"),
+            AppError::Setup(e) => write!(f, "{e}"),
             AppError::SimulationFailed(m) => write!(f, "simulation failed: {m}"),
             AppError::Io { path, source } => write!(f, "{}: {source}", path.display()),
             AppError::Interrupted => write!(f, "interrupted by the user"),
@@ -68,6 +86,9 @@ impl std::error::Error for AppError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             AppError::Io { source, .. } => Some(source),
+            AppError::Case(e) => Some(e),
+            AppError::Gear { source, .. } => Some(source),
+            AppError::Setup(e) => Some(e),
             _ => None,
         }
     }
@@ -75,9 +96,43 @@ impl std::error::Error for AppError {
 
 impl From<gear::GearError> for AppError {
     fn from(e: gear::GearError) -> Self {
-        AppError::BadInput(e.to_string())
+        AppError::gear("", e)
+    }
+}
+
+impl AppError {
+    /// A gear the parameters of `context` (a case key or flag) cannot make.
+    pub fn gear(context: impl Into<String>, source: gear::GearError) -> Self {
+        AppError::Gear {
+            context: context.into(),
+            source,
+        }
     }
 }
 
 /// Result type of the application.
 pub type AppResult<T> = Result<T, AppError>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::error::Error as _;
+
+    /// The causes stay typed down to the message: a refused gear keeps its `GearError` (with the parameter it
+    /// names) behind the key, and a solver's refusal its `SphError`; both exit with 2.
+    #[test]
+    fn causes_are_kept_as_types() {
+        let refused = gear::Gear::new(gear::GearSpec::new(4e-3, 3)).unwrap_err();
+        let e = AppError::gear("gear_pair.driver", refused);
+        assert_eq!(e.exit_code(), EXIT_BAD_INPUT);
+        assert!(e.to_string().starts_with("gear_pair.driver: "), "{e}");
+        let source = e.source().expect("a source");
+        assert!(source.downcast_ref::<gear::GearError>().is_some());
+        let setup = AppError::Setup(sph::SphError::InvalidSetup("no bodies".into()));
+        assert_eq!(setup.exit_code(), EXIT_BAD_INPUT);
+        assert!(setup
+            .source()
+            .and_then(|s| s.downcast_ref::<sph::SphError>())
+            .is_some());
+    }
+}

@@ -252,8 +252,7 @@ pub fn gear_pair(gp: &GearPairSpec) -> AppResult<(gear::GearPair, gear::Placemen
         s.rack = rack;
         s
     };
-    let with_key =
-        |key: &'static str| move |e: gear::GearError| AppError::bad_input(format!("{key}: {e}"));
+    let with_key = |key: &'static str| move |e: gear::GearError| AppError::gear(key, e);
     let g1 = gear::Gear::new(spec(gp.driver.teeth, gp.driver.profile_shift))
         .map_err(with_key("gear_pair.driver"))?;
     let g2 = gear::Gear::new(spec(gp.driven.teeth, gp.driven.profile_shift))
@@ -290,8 +289,7 @@ fn gear_bodies<const D: usize>(
     };
     let rim_depth = gp.rim * gp.module;
     let hold = (gp.hold_depth * dx).min(rim_depth);
-    let with_key =
-        |key: &'static str| move |e: gear::GearError| AppError::bad_input(format!("{key}: {e}"));
+    let with_key = |key: &'static str| move |e: gear::GearError| AppError::gear(key, e);
     let layers = gp.surface_layers as usize;
     let surface_dx = case.discretization.surface_spacing();
     let (pin1, pin2) = contact_pins(&pair, &placement, gp.initial_gap);
@@ -623,7 +621,7 @@ fn touching_rotation<const D: usize>(
         kernel_radius_settings,
         vec![driver.clone(), driven.clone()],
     )
-    .map_err(|e| AppError::bad_input(e.to_string()))?;
+    .map_err(AppError::Setup)?;
     let p = solver.particles();
     let radii = solver.radii();
     let dx = settings.spacing;

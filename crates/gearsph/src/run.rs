@@ -279,7 +279,7 @@ fn contact_name(case: &Case) -> &'static str {
 
 fn build_solver<S: RunSolver<D>, const D: usize>(case: &Case) -> AppResult<(Model<D>, S)> {
     let model = model::build::<D>(case)?;
-    let solver = S::build(&model).map_err(|e| AppError::bad_input(e.to_string()))?;
+    let solver = S::build(&model).map_err(AppError::Setup)?;
     Ok((model, solver))
 }
 

@@ -78,7 +78,7 @@ impl std::error::Error for CaseError {}
 
 impl From<CaseError> for crate::AppError {
     fn from(e: CaseError) -> Self {
-        crate::AppError::bad_input(e.to_string())
+        crate::AppError::Case(e)
     }
 }
 

@@ -80,7 +80,7 @@ fn measure<const D: usize>(
         settings.stress_state = StressState::ThreeD;
     }
     let bodies = blocks::<D>(per_block, dx);
-    let setup = |e: sph::SphError| crate::AppError::bad_input(e.to_string());
+    let setup = crate::AppError::Setup;
     match formulation {
         BenchFormulation::UpdatedLagrangian => time_steps(
             label,
