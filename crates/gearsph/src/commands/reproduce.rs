@@ -194,18 +194,29 @@ fn run_speeds(
         let case = embedded_case(&name, &overrides)?;
         let dir = out.join(&name);
         println!("running {name} ({}) ...", scheme.label);
-        let opts = RunOptions {
-            out_dir: dir.clone(),
-            force: a.force,
-            progress: true,
-            figures: true,
-            command_line: command_line(),
-        };
-        let r = run_case(&case, &opts)?;
-        print_result_line(&dir, &r.summary);
+        let r = run_one(a, &case, &dir, true)?;
         runs.push((format!("{rpm:.0} rpm"), r));
     }
     Ok(runs)
+}
+
+/// Runs one case of the study into `dir`, with a progress bar, and prints its result line.
+fn run_one(
+    a: &ReproduceArgs,
+    case: &crate::case::Case,
+    dir: &std::path::Path,
+    figures: bool,
+) -> AppResult<RunResult> {
+    let opts = RunOptions {
+        out_dir: dir.to_path_buf(),
+        force: a.force,
+        progress: true,
+        figures,
+        command_line: command_line(),
+    };
+    let r = run_case(case, &opts)?;
+    print_result_line(dir, &r.summary);
+    Ok(r)
 }
 
 /// The convergence table of `reproduce --fine`: the paper's pair at 240 rpm over 0-10 us with the recommended
@@ -227,15 +238,7 @@ fn convergence_section(a: &ReproduceArgs, out: &std::path::Path) -> AppResult<St
         let case = embedded_case("paper-240rpm", &overrides)?;
         let dir = out.join(&name);
         println!("running {name} (convergence, 240 rpm, 0-10 us) ...");
-        let opts = RunOptions {
-            out_dir: dir.clone(),
-            force: a.force,
-            progress: true,
-            figures: false,
-            command_line: command_line(),
-        };
-        let r = run_case(&case, &opts)?;
-        print_result_line(&dir, &r.summary);
+        let r = run_one(a, &case, &dir, false)?;
         let material = case
             .gear_pair
             .as_ref()
