@@ -19,8 +19,9 @@
 //! contact begins when the exact surfaces meet.
 //!
 //! **Law.** Normal force on the slave vertex `f_n = max(0, eps A_v (-g) - c_d A_v dg/dt)`, with the penalty
-//! per unit area `eps = s M / dx` (M the P-wave modulus, `s` the stiffness scale: a contact layer as stiff in
-//! compression as a layer dx of the bulk), `A_v` the vertex's tributary length (half of each adjacent segment),
+//! per unit area `eps = s M / dx` (dx the slave vertex's particle spacing, M the P-wave modulus, `s` the
+//! stiffness scale: a contact layer as stiff in compression as a layer dx of the bulk), `A_v` the vertex's
+//! tributary length (half of each adjacent segment),
 //! and the dashpot `c_d = 2 zeta sqrt(eps rho dx / 2)` (`zeta` the fraction of critical damping of a surface
 //! layer of half a spacing); never pulling. Coulomb friction (`mu`) as an elastic-slip law: a tangential force
 //! `T` kept per slave vertex, `T <- T - eps A_v w_t dt` with `w_t` the tangential slip velocity measured on the
