@@ -82,10 +82,22 @@ fn peak_force_and_root_stress_converge_with_the_surface_spacing() {
             (s, f, root)
         })
         .collect();
-    let order = |a: f64, b: f64, c: f64| ((b - a) / (c - b)).abs().log2();
+    // The observed order of changes that shrink without changing sign; none otherwise.
+    let order = |a: f64, b: f64, c: f64| -> String {
+        let (e1, e2) = (b - a, c - b);
+        if e1 * e2 > 0.0 && e2.abs() < e1.abs() {
+            format!("{:.2}", (e1 / e2).log2())
+        } else {
+            format!(
+                "none (changes {:+.3}%, {:+.3}%)",
+                100.0 * e1 / a,
+                100.0 * e2 / b
+            )
+        }
+    };
     let (f, root): (Vec<f64>, Vec<f64>) = peaks.iter().map(|p| (p.1, p.2)).unzip();
     println!(
-        "observed order: contact force {:.2}, root stress {:.2}",
+        "observed order: contact force {}, root stress {}",
         order(f[0], f[1], f[2]),
         order(root[0], root[1], root[2])
     );
