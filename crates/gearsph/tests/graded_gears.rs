@@ -136,3 +136,51 @@ fn flank_maximum_follows_the_contact_with_graded_surfaces() {
         assert!((max - at).abs() < 0.25 * module, "{contact}: {max} vs {at}");
     }
 }
+
+/// Graded surfaces the model cannot build are refused at reading, naming the key, the value and what is
+/// allowed.
+#[test]
+fn graded_surfaces_that_cannot_be_built_are_refused() {
+    for (overrides, key, allowed) in [
+        (
+            vec!["discretization.surface_spacing=0.3e-3"],
+            "discretization.surface_spacing",
+            "(0, discretization.spacing",
+        ),
+        (
+            vec!["discretization.surface_spacing=-1e-6"],
+            "discretization.surface_spacing",
+            "(0, discretization.spacing",
+        ),
+        (
+            vec!["discretization.grading=2.5"],
+            "discretization.grading",
+            "(1, 2]",
+        ),
+        (
+            vec!["discretization.grading=1.0"],
+            "discretization.grading",
+            "(1, 2]",
+        ),
+        (
+            vec![
+                "discretization.surface_spacing=20e-6",
+                "solver.scheme=\"paper\"",
+            ],
+            "discretization.surface_spacing",
+            "total_lagrangian",
+        ),
+        (
+            vec!["discretization.surface_spacing=20e-6", "domain.dimension=3"],
+            "discretization.surface_spacing",
+            "2D",
+        ),
+    ] {
+        let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+        let e = Case::from_toml("", "refused", &o).unwrap_err().to_string();
+        assert!(e.contains(key) && e.contains(allowed), "{overrides:?}: {e}");
+    }
+    // Allowed: graded with the recommended scheme in 2D.
+    let o = vec!["discretization.surface_spacing=40e-6".to_string()];
+    assert!(Case::from_toml("", "graded", &o).is_ok());
+}
