@@ -109,9 +109,7 @@ fn contact_starts_when_the_gap_closes() {
     // At 2400 rpm the driver's flank closes a gap g along the line of action at omega r_b1.
     let gap = 20e-6;
     let rpm: f64 = 2400.0;
-    let omega = rpm * std::f64::consts::TAU / 60.0;
-    let rb1 = 0.5 * 4e-3 * 21.0 * 20f64.to_radians().cos();
-    let t_close = gap / (omega * rb1);
+    let t_close = common::paper_gap_closing_time(gap, rpm);
     let case = Case::from_toml(
         "",
         "gap",

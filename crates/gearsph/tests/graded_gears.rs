@@ -1,16 +1,12 @@
 //! Graded gear surfaces (`discretization.surface_spacing` below `spacing`): the contact pressure against Hertz
 //! in the gear case, the flank maximum following the contact, and convergence with the surface spacing.
 
+mod common;
+
 use gearsph::case::Case;
 use gearsph::gear_stress::hertz_deviation;
 use gearsph::run::{run_case, RunOptions, RunResult};
 use sph::ElasticMaterial;
-
-fn temp_dir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("gearsph-graded-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
 
 /// The paper's pair at 240 rpm, the recommended scheme, graded surfaces of `surface` spacing, up to `end`.
 fn run(name: &str, surface: f64, end: f64, extra: &[String]) -> RunResult {
@@ -24,7 +20,7 @@ fn run(name: &str, surface: f64, end: f64, extra: &[String]) -> RunResult {
     ];
     o.extend(extra.iter().cloned());
     let case = Case::from_toml("", name, &o).unwrap();
-    let dir = temp_dir(name);
+    let dir = common::temp_dir("graded", name);
     let r = run_case(&case, &RunOptions::new(&dir)).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     r

@@ -130,9 +130,7 @@ fn another_pair_is_linear_in_speed_row_by_row() {
 fn contact_begins_when_the_exact_surfaces_meet() {
     let gap = 5e-6;
     let rpm: f64 = 240.0;
-    let omega = rpm * std::f64::consts::TAU / 60.0;
-    let rb1 = 0.5 * 4e-3 * 21.0 * 20f64.to_radians().cos();
-    let t_close = gap / (omega * rb1);
+    let t_close = common::paper_gap_closing_time(gap, rpm);
     let case = Case::from_toml(
         "",
         "gap",

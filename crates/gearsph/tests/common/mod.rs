@@ -12,6 +12,14 @@ pub fn temp_dir(tag: &str, name: &str) -> PathBuf {
     d
 }
 
+/// The time the paper pair's driver (z1 = 21, m = 4 mm, alpha = 20 deg) at `rpm` takes to close a gap `gap`
+/// along the line of action: g / (omega r_b1), s.
+pub fn paper_gap_closing_time(gap: f64, rpm: f64) -> f64 {
+    let omega = rpm * std::f64::consts::TAU / 60.0;
+    let rb1 = 0.5 * 4e-3 * 21.0 * 20f64.to_radians().cos();
+    gap / (omega * rb1)
+}
+
 /// Runs the command line `gearsph ARGS` through the library; returns the exit code.
 pub fn run_lib(args: &[&str]) -> i32 {
     let mut v = vec!["gearsph".to_string()];
