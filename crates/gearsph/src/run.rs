@@ -1,7 +1,8 @@
 //! The run loop: builds the model, steps the solver, has the outputs recorded ([`crate::record`]) and written,
 //! and writes checkpoints, the summary and the figures (docs/architecture.md, "Outputs").
 
-use crate::case::{Case, CaseChoice, Dimension, Formulation, KernelChoice};
+use crate::case::choices::CaseChoice;
+use crate::case::{Case, Dimension, Formulation, KernelChoice};
 use crate::checkpoint as ckpt;
 use crate::failure::{
     interpenetration, solver_failure, surface_interpenetration, Failure, INTERPENETRATION_SPACINGS,

@@ -10,127 +10,28 @@
 //!
 //! Fixed particles keep zero velocity and their positions; their stress is computed like any other.
 
-use crate::equations::artificial_stress::{artificial_stress_tensor, ArtificialStress};
-use crate::equations::constitutive::{invariants, stress_rate, HookeConstants};
+use crate::equations::artificial_stress::artificial_stress_tensor;
+use crate::equations::constitutive::{invariants, stress_rate};
 use crate::equations::kinematics::{kinematics, Kinematics};
 use crate::equations::momentum::{
     accelerations, scaled_stresses, Acceleration, MomentumInputs, MomentumSettings,
 };
 use crate::equations::pair::KernelRadii;
 use crate::equations::pair_cache::PairCache;
-use crate::equations::penalty::{penalty_accelerations, PenaltySettings};
-use crate::equations::viscosity::ArtificialViscosity;
+use crate::equations::penalty::penalty_accelerations;
 use crate::equations::FieldsView;
 use crate::error::{FailureSite, SphError};
 use crate::integrator;
 use crate::kernel::Kernel;
-use crate::material::{ElasticMaterial, StressState};
 use crate::math::{Matrix, Real, Vector};
 use crate::neighbours::NeighbourList;
 use crate::particles::Particles;
 use crate::setup::{set_up, surface_normals, surface_state, Setup};
+// The settings and bodies are the shared set-up's; the solver's API names them here.
+pub use crate::setup::{BodyInfo, BodySetup, SolverSettings, DEFAULT_NEIGHBOUR_SKIN};
 use crate::timestep::TimeStepControl;
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
-
-/// Default neighbour-list skin, in spacings: the list holds pairs up to the support plus this, and is rebuilt
-/// when a particle has moved half of it.
-pub const DEFAULT_NEIGHBOUR_SKIN: Real = 0.2;
-
-/// Numerical settings of a run.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct SolverSettings {
-    /// Particle spacing dx, m.
-    pub spacing: Real,
-    /// h / dx (paper: 1.2).
-    pub smoothing_ratio: Real,
-    /// Cut-off of the interaction between bodies in units of dx (paper: 1.0, eq. 13).
-    pub contact_radius: Real,
-    /// Courant number of the time step.
-    pub cfl: Real,
-    /// Plane strain, plane stress (2D) or full 3D.
-    pub stress_state: StressState,
-    /// Apply the CSPM kernel-gradient correction.
-    pub correction: bool,
-    /// Use the Jaumann (objective) stress rate; `false` is the paper as printed.
-    pub jaumann: bool,
-    /// Artificial viscosity, or `None`.
-    pub viscosity: Option<ArtificialViscosity>,
-    /// Artificial stress, or `None`.
-    pub artificial_stress: Option<ArtificialStress>,
-    /// Verlet skin of the neighbour list in units of dx: the list is rebuilt after a particle moved half of it.
-    pub neighbour_skin: Real,
-    /// Contact between bodies: `None` is the paper's kernel-radius contact (eq. 13); `Some` replaces it by the
-    /// penalty contact of [`crate::equations::penalty`].
-    pub penalty: Option<PenaltySettings>,
-}
-
-impl SolverSettings {
-    /// The paper's settings (Imin & Geni 2014) at spacing `dx`: cubic spline, h = 1.2 dx, contact support 1.0 dx,
-    /// CSPM, Jaumann rate, artificial viscosity (1, 1, 0.01), artificial stress (0.3, 4), CFL 0.3, plane strain.
-    pub fn paper(spacing: Real) -> Self {
-        SolverSettings {
-            spacing,
-            smoothing_ratio: 1.2,
-            contact_radius: 1.0,
-            cfl: 0.3,
-            stress_state: StressState::PlaneStrain,
-            correction: true,
-            jaumann: true,
-            viscosity: Some(ArtificialViscosity::DEFAULT),
-            artificial_stress: Some(ArtificialStress::MONAGHAN),
-            neighbour_skin: DEFAULT_NEIGHBOUR_SKIN,
-            penalty: None,
-        }
-    }
-
-    /// Smoothing lengths within and between bodies.
-    pub fn radii(&self) -> KernelRadii {
-        KernelRadii::from_spacing(self.spacing, self.smoothing_ratio, self.contact_radius)
-    }
-}
-
-/// One body to be simulated: its particles and material.
-#[derive(Clone, Debug)]
-pub struct BodySetup<const D: usize> {
-    /// Name (for messages and outputs).
-    pub name: String,
-    /// Material.
-    pub material: ElasticMaterial,
-    /// Particle positions, m.
-    pub positions: Vec<Vector<D>>,
-    /// Volume of each particle (dx^D, or dx^2 per metre of thickness in 2D), m^D.
-    pub particle_volume: Real,
-    /// Volume of each particle where they differ (a graded model), m^D (empty: `particle_volume` for all).
-    pub particle_volumes: Vec<Real>,
-    /// Local spacing of each particle where it differs from [`SolverSettings::spacing`] (a graded model: the
-    /// smoothing length is `smoothing_ratio` times it), m (empty: uniform). Only the total-Lagrangian solver
-    /// takes graded particles.
-    pub particle_spacings: Vec<Real>,
-    /// Initial velocity of each particle (empty: at rest), m/s.
-    pub velocities: Vec<Vector<D>>,
-    /// Particles held fixed (empty: none).
-    pub fixed: Vec<bool>,
-    /// Particles on the body's surface (empty: detected from the lattice, see [`detect_surface`]).
-    pub surface: Vec<bool>,
-    /// The body's contact surface for the surface contact ([`crate::equations::surface_contact`]; empty:
-    /// none), particle indices into `positions`.
-    pub contact_surface: Vec<crate::equations::surface_contact::SurfaceChain<D>>,
-}
-
-/// A body as the solver keeps it.
-#[derive(Clone, Debug)]
-pub struct BodyInfo {
-    /// Name.
-    pub name: String,
-    /// Material.
-    pub material: ElasticMaterial,
-    /// Hooke constants for the run's stress state.
-    pub hooke: HookeConstants,
-    /// P-wave speed, m/s.
-    pub sound_speed: Real,
-}
 
 /// The SPH elastic-solid solver for dimension `D` and kernel `K`.
 pub struct Solver<K: Kernel, const D: usize> {

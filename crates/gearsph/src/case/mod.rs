@@ -14,7 +14,7 @@
 //! Coordinates are [`Point`]s, `[f64; 3]` in metres; in 2D the third component is zero. Angular velocities are
 //! [`Point`]s too (rad/s); in 2D only the z component is used.
 
-mod choices;
+pub mod choices;
 use sph::equations::artificial_stress::ArtificialStress as SolverArtificialStress;
 use sph::equations::viscosity::ArtificialViscosity as SolverViscosity;
 pub mod embedded;
@@ -27,7 +27,6 @@ mod reader;
 mod resolved;
 mod validate;
 
-pub use choices::CaseChoice;
 use problem::syntax_problem;
 pub use problem::{CaseError, Problem};
 use std::path::{Path, PathBuf};

@@ -1,5 +1,6 @@
 //! The resolved case: every key written out, with its unit as a comment, so that a run can be repeated.
 
+use super::choices::CaseChoice;
 use super::*;
 use std::fmt::Write;
 
