@@ -228,7 +228,7 @@ impl<K: Kernel, const D: usize> RunSolver<D> for Solver<K, D> {
         self.checkpoint()
     }
     fn saved_step(state: &Self::State) -> u64 {
-        state.step
+        state.core.step
     }
     fn load(&mut self, state: Self::State) -> Result<(), CheckpointError> {
         self.restore(state)
@@ -258,7 +258,7 @@ impl<K: Kernel, const D: usize> RunSolver<D> for TotalLagrangianSolver<K, D> {
         self.checkpoint()
     }
     fn saved_step(state: &Self::State) -> u64 {
-        state.step
+        state.core.step
     }
     fn load(&mut self, state: Self::State) -> Result<(), CheckpointError> {
         self.restore(state)
@@ -318,6 +318,34 @@ fn describe<S: RunSolver<D>, const D: usize>(case: &Case) -> AppResult<String> {
             setup.positions.len(),
             fixed,
             solver.bodies()[b].sound_speed
+        ));
+    }
+    for hub in solver.hubs() {
+        let (c, p) = (hub.centre(), solver.particles());
+        let mut member = vec![false; p.len()];
+        hub.members()
+            .iter()
+            .for_each(|&i| member[i as usize] = true);
+        // The elastic particles turn with the hub too: with them, the whole body's moment of inertia.
+        let elastic: f64 = (0..p.len())
+            .filter(|&i| p.body[i] as usize == hub.body() && !member[i])
+            .map(|i| {
+                p.mass[i] * ((p.position[i][0] - c[0]).powi(2) + (p.position[i][1] - c[1]).powi(2))
+            })
+            .sum();
+        let hub_inertia = hub.own_inertia() + hub.added_inertia();
+        let per_m = if D == 2 { " per m" } else { "" };
+        s.push_str(&format!(
+            "body {} on its axis at ({:.4}, {:.4}) mm: hub of {} particles, inertia {:.4e} kg m^2{per_m} (hub and \
+             lumped {:.4e}), torque {:.4e} N m{per_m}{}\n",
+            hub.body(),
+            c[0] * 1e3,
+            c[1] * 1e3,
+            hub.member_count(),
+            hub_inertia + elastic,
+            hub_inertia,
+            hub.torque(),
+            if hub.is_locked() { ", held" } else { "" }
         ));
     }
     if let Some(g) = &model.gear {

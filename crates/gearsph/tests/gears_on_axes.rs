@@ -161,6 +161,30 @@ fn the_gear_inertia_is_the_whole_gears() {
     }
 }
 
+/// `gearsph check` lists each hub: its body, the particles of its ring and the moment of inertia of everything
+/// that turns with it (hub, lumped part and elastic particles), which for `inertia = "gear"` is the whole gear's.
+#[test]
+fn check_lists_the_hubs_with_their_inertia() {
+    let (code, out, err) = run_bin(&["check", "gears-on-axes", "--set", COARSE]);
+    assert_eq!(code, 0, "{err}");
+    let m = model::build::<2>(&axes_case(&[COARSE])).unwrap();
+    let gm = m.gear.as_ref().unwrap();
+    for k in 0..2 {
+        let line = out
+            .lines()
+            .find(|l| l.starts_with(&format!("body {k} on its axis")))
+            .unwrap_or_else(|| panic!("no hub line for body {k} in:\n{out}"));
+        let printed: f64 = line
+            .split("inertia ")
+            .nth(1)
+            .and_then(|r| r.split(' ').next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("{line}"));
+        let inertia = gm.hubs[k].unwrap().inertia;
+        assert!((printed / inertia - 1.0).abs() < 1e-3, "{line}: {inertia}");
+    }
+}
+
 /// Bad axis input exits with code 2 and names the key.
 #[test]
 fn bad_axis_input_is_refused_naming_the_key() {

@@ -1,13 +1,11 @@
 //! Checkpoints of the solver state: everything that determines the later steps, so that a solver restored from
 //! a checkpoint continues bit for bit like the one that wrote it.
 //!
-//! Saved: every particle field ([`Particles`], all of them), the positions the neighbour list was built at and its
-//! search radius, the rates of the last evaluation (stage 1 kinematics, accelerations, artificial stress), the
-//! time, the step count and the number of neighbour-list builds. Not saved, because [`Solver::new`] makes them
-//! again from the same settings and bodies: the kernel radii, body constants, sound speeds and the time-step
-//! control. The settings and the time-step floor are saved to be checked: [`Solver::restore`] refuses a
-//! checkpoint whose settings, bodies or particle order differ. The neighbour list is rebuilt from the saved
-//! positions and radius; its build depends on nothing else, so it is the list the saved run was using.
+//! Saved: the core's state ([`CoreCheckpoint`]: every particle field, time, step, hubs, and to be checked the
+//! settings, time-step floor and contact step), and the updated-Lagrangian formulation's: the neighbour list's
+//! build positions and radius, the rates of the last evaluation and the count of list builds. [`Solver::new`]
+//! makes the rest again from the same settings and bodies; [`Solver::restore`] refuses a checkpoint whose
+//! settings, bodies or particle order differ. The rebuilt neighbour list is the one the saved run was using.
 //!
 //! File layout, shared by every checkpoint of the workspace ([`encode`], [`Opened`]): the magic (8 bytes) and
 //! the format version, a header, the body, and the CRC-32 of all that (u32, little-endian). Everything but the
@@ -17,10 +15,12 @@
 //! dimension or kernel is reported as such and not as damage; the checksum is checked before the body is decoded.
 //! Tests: `tests/checkpoint.rs`.
 
+use crate::core::Core;
 use crate::equations::kinematics::Kinematics;
 use crate::equations::momentum::Acceleration;
 use crate::kernel::Kernel;
 use crate::math::{Matrix, Real, Vector};
+use crate::motion::{Hub, HubState};
 use crate::neighbours::NeighbourList;
 use crate::particles::Particles;
 use crate::solver::{Solver, SolverSettings};
@@ -28,8 +28,8 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 /// Version of the format written by [`SolverCheckpoint::to_bytes`]; other versions are refused. Version 2 was
-/// the hand-written byte format before the serde encoding.
-pub const FORMAT_VERSION: u32 = 3;
+/// the hand-written byte format before the serde encoding; version 3 had no shared core state.
+pub const FORMAT_VERSION: u32 = 4;
 
 /// First bytes of a solver checkpoint.
 const MAGIC: &[u8; 8] = b"SPHSTATE";
@@ -163,16 +163,95 @@ pub(crate) fn decode_solver<B: DeserializeOwned, const D: usize>(
     Ok((opened.header.kernel, body))
 }
 
+/// The state of the solver core ([`Core`]) in a checkpoint, shared by every formulation's.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CoreCheckpoint<const D: usize> {
+    /// The settings the solver ran with (checked on restore).
+    pub settings: SolverSettings,
+    /// Every particle field.
+    pub particles: Particles<D>,
+    /// Simulated time, s.
+    pub time: Real,
+    /// Steps taken.
+    pub step: u64,
+    /// The time-step floor, s (checked on restore).
+    pub dt_floor: Real,
+    /// The contact's stable step, s (checked on restore).
+    pub contact_dt: Real,
+    /// The state of each rigid hub (angle, angular velocity, reaction torque, work), in the solver's order.
+    pub hubs: Vec<HubState>,
+    /// The applied torque and the hold of each hub (checked on restore).
+    pub hub_loads: Vec<(Real, bool)>,
+}
+
+impl<const D: usize> Core<D> {
+    fn hub_loads(&self) -> Vec<(Real, bool)> {
+        let load = |h: &Hub<D>| (h.torque(), h.is_locked());
+        self.hubs.iter().map(load).collect()
+    }
+
+    /// The core's state at the current step boundary.
+    pub(crate) fn checkpoint(&self) -> CoreCheckpoint<D> {
+        CoreCheckpoint {
+            settings: self.settings.clone(),
+            particles: self.particles.clone(),
+            time: self.time,
+            step: self.step,
+            dt_floor: self.clock.floor(),
+            contact_dt: self.contact_dt,
+            hubs: self.hubs.iter().map(|h| h.state()).collect(),
+            hub_loads: self.hub_loads(),
+        }
+    }
+
+    /// Checks that `ck` belongs to this model (settings, time-step floor, contact step, particles, hubs),
+    /// changing nothing.
+    pub(crate) fn check_restore(&self, ck: &CoreCheckpoint<D>) -> Result<(), CheckpointError> {
+        let mismatch = |what: String| Err(CheckpointError::Mismatch(what));
+        if ck.settings != self.settings {
+            return mismatch(format!(
+                "settings {:?}, the solver's are {:?}",
+                ck.settings, self.settings
+            ));
+        }
+        let steps = (
+            [ck.dt_floor, ck.contact_dt],
+            [self.clock.floor(), self.contact_dt],
+        );
+        if !same_bits(&steps.0, &steps.1) {
+            let (found, own) = steps;
+            return mismatch(format!(
+                "time-step floor and contact step {found:?} s, the solver's are {own:?} s"
+            ));
+        }
+        let (found, own) = (&ck.hub_loads, self.hub_loads());
+        if ck.hubs.len() != self.hubs.len() || *found != own {
+            return mismatch(format!(
+                "hub torques and holds {found:?}, the model's are {own:?}"
+            ));
+        }
+        check_particles(&ck.particles, &self.particles)
+    }
+
+    /// Puts the core into the state of `ck`, checked by [`Core::check_restore`].
+    pub(crate) fn restore(&mut self, ck: CoreCheckpoint<D>) {
+        self.particles = ck.particles;
+        self.time = ck.time;
+        self.step = ck.step;
+        for (hub, state) in self.hubs.iter_mut().zip(ck.hubs) {
+            hub.set_state(state);
+        }
+    }
+}
+
 /// The complete state of a [`Solver`] at a step boundary (see the module documentation for what is in it).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SolverCheckpoint<const D: usize> {
     /// Name of the kernel ([`Kernel::NAME`]); saved in the header.
     #[serde(skip)]
     pub kernel: String,
-    /// The settings the solver ran with (checked on restore).
-    pub settings: SolverSettings,
-    /// Every particle field.
-    pub particles: Particles<D>,
+    /// The core's state.
+    pub core: CoreCheckpoint<D>,
     /// Positions at the last neighbour-list build.
     pub list_positions: Vec<Vector<D>>,
     /// Search radius of the neighbour list, m.
@@ -183,32 +262,23 @@ pub struct SolverCheckpoint<const D: usize> {
     pub accelerations: Vec<Acceleration<D>>,
     /// Artificial stress tensors of the last evaluation (empty without artificial stress).
     pub artificial_stress: Vec<Matrix<D>>,
-    /// Simulated time, s.
-    pub time: Real,
-    /// Steps taken.
-    pub step: u64,
     /// Neighbour-list builds so far.
     pub rebuilds: u64,
-    /// The time-step floor, s (checked on restore).
-    pub dt_floor: Real,
 }
 
 impl<K: Kernel, const D: usize> Solver<K, D> {
     /// The complete state at the current step boundary.
     pub fn checkpoint(&self) -> SolverCheckpoint<D> {
+        let ul = &self.formulation;
         SolverCheckpoint {
             kernel: K::NAME.to_string(),
-            settings: self.settings.clone(),
-            particles: self.particles.clone(),
-            list_positions: self.list_positions.clone(),
-            neighbour_radius: self.neighbours.radius(),
-            kinematics: self.kin.clone(),
-            accelerations: self.acc.clone(),
-            artificial_stress: self.art.clone(),
-            time: self.time,
-            step: self.step,
-            rebuilds: self.rebuilds,
-            dt_floor: self.clock.floor(),
+            core: self.core.checkpoint(),
+            list_positions: ul.list_positions.clone(),
+            neighbour_radius: ul.neighbours.radius(),
+            kinematics: ul.kin.clone(),
+            accelerations: ul.acc.clone(),
+            artificial_stress: ul.art.clone(),
+            rebuilds: ul.rebuilds,
         }
     }
 
@@ -218,58 +288,39 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
     pub fn restore(&mut self, ck: SolverCheckpoint<D>) -> Result<(), CheckpointError> {
         let mismatch = |what: String| Err(CheckpointError::Mismatch(what));
         check_kernel(&ck.kernel, K::NAME)?;
-        if ck.settings != self.settings {
-            return mismatch(format!(
-                "settings {:?}, the solver's are {:?}",
-                ck.settings, self.settings
-            ));
-        }
-        if ck.dt_floor.to_bits() != self.clock.floor().to_bits() {
-            return mismatch(format!(
-                "time-step floor {:e} s, the solver's is {:e} s",
-                ck.dt_floor,
-                self.clock.floor()
-            ));
-        }
-        check_particles(&ck.particles, &self.particles)?;
-        let n = self.particles.len();
+        self.core.check_restore(&ck.core)?;
+        let n = self.core.particles.len();
+        let art_len = match self.core.settings.artificial_stress {
+            Some(_) => n,
+            None => 0,
+        };
         let lens = [
             ("list positions", ck.list_positions.len()),
             ("kinematics", ck.kinematics.len()),
             ("accelerations", ck.accelerations.len()),
         ];
-        for (what, len) in lens {
-            if len != n {
-                return mismatch(format!("{len} {what} for a model of {n} particles"));
-            }
-        }
-        let art_len = if self.settings.artificial_stress.is_some() {
-            n
-        } else {
-            0
-        };
+        check_lengths(&lens, n)?;
         if ck.artificial_stress.len() != art_len {
             return mismatch(format!(
                 "{} artificial stress tensors, {art_len} expected",
                 ck.artificial_stress.len()
             ));
         }
-        if ck.neighbour_radius.to_bits() != self.neighbours.radius().to_bits() {
+        let ul = &mut self.formulation;
+        if ck.neighbour_radius.to_bits() != ul.neighbours.radius().to_bits() {
             return mismatch(format!(
                 "neighbour search radius {:e} m, the solver's is {:e} m",
                 ck.neighbour_radius,
-                self.neighbours.radius()
+                ul.neighbours.radius()
             ));
         }
-        self.neighbours = NeighbourList::build(&ck.list_positions, ck.neighbour_radius);
-        self.particles = ck.particles;
-        self.list_positions = ck.list_positions;
-        self.kin = ck.kinematics;
-        self.acc = ck.accelerations;
-        self.art = ck.artificial_stress;
-        self.time = ck.time;
-        self.step = ck.step;
-        self.rebuilds = ck.rebuilds;
+        ul.neighbours = NeighbourList::build(&ck.list_positions, ck.neighbour_radius);
+        ul.list_positions = ck.list_positions;
+        ul.kin = ck.kinematics;
+        ul.acc = ck.accelerations;
+        ul.art = ck.artificial_stress;
+        ul.rebuilds = ck.rebuilds;
+        self.core.restore(ck.core);
         Ok(())
     }
 }
@@ -280,27 +331,7 @@ pub(crate) fn check_particles<const D: usize>(
     p: &Particles<D>,
     own: &Particles<D>,
 ) -> Result<(), CheckpointError> {
-    let n = own.len();
-    let lens = [
-        ("particles", p.len()),
-        ("velocities", p.velocity.len()),
-        ("masses", p.mass.len()),
-        ("densities", p.density.len()),
-        ("stresses", p.stress.len()),
-        ("sigma_zz values", p.stress_zz.len()),
-        ("body ids", p.body.len()),
-        ("fixed flags", p.fixed.len()),
-        ("depths", p.depth.len()),
-        ("normals", p.normal.len()),
-        ("original indices", p.original_index.len()),
-    ];
-    for (what, len) in lens {
-        if len != n {
-            return Err(CheckpointError::Mismatch(format!(
-                "{len} {what} for a model of {n} particles"
-            )));
-        }
-    }
+    check_lengths(&p.field_lengths(), own.len())?;
     if p.body != own.body
         || p.fixed != own.fixed
         || p.original_index != own.original_index
@@ -313,20 +344,33 @@ pub(crate) fn check_particles<const D: usize>(
     Ok(())
 }
 
-/// The saved kernel name against the solver's.
-pub(crate) fn check_kernel(saved: &str, own: &str) -> Result<(), CheckpointError> {
-    if saved == own {
-        Ok(())
-    } else {
-        Err(CheckpointError::Mismatch(format!(
-            "kernel `{saved}`, the solver's is `{own}`"
-        )))
+/// Each `(what, length)` of a checkpoint against the model's `n` particles.
+pub(crate) fn check_lengths(lens: &[(&str, usize)], n: usize) -> Result<(), CheckpointError> {
+    match lens.iter().find(|(_, len)| *len != n) {
+        Some((what, len)) => Err(CheckpointError::Mismatch(format!(
+            "{len} {what} for a model of {n} particles"
+        ))),
+        None => Ok(()),
     }
 }
 
-/// Whether two runs of numbers are equal bit for bit.
-pub(crate) fn same_bits(a: &[Real], b: &[Real]) -> bool {
-    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+/// The saved kernel name against the solver's.
+pub(crate) fn check_kernel(saved: &str, own: &str) -> Result<(), CheckpointError> {
+    match saved == own {
+        true => Ok(()),
+        false => Err(CheckpointError::Mismatch(format!(
+            "kernel `{saved}`, the solver's is `{own}`"
+        ))),
+    }
+}
+
+/// Whether two runs of numbers are as long and equal bit for bit.
+pub(crate) fn same_bits<'a>(
+    a: impl IntoIterator<Item = &'a Real>,
+    b: impl IntoIterator<Item = &'a Real>,
+) -> bool {
+    let bits = |x: &Real| x.to_bits();
+    a.into_iter().map(bits).eq(b.into_iter().map(bits))
 }
 
 impl<const D: usize> SolverCheckpoint<D> {
@@ -337,12 +381,8 @@ impl<const D: usize> SolverCheckpoint<D> {
 
     /// Reads a checkpoint written by [`SolverCheckpoint::to_bytes`] for dimension `D`.
     pub fn from_bytes(bytes: &[u8]) -> Result<Self, CheckpointError> {
-        let (kernel, ck) = decode_solver::<Self, D>(
-            bytes,
-            MAGIC,
-            FORMAT_VERSION,
-            "an updated-Lagrangian checkpoint",
-        )?;
+        let what = "an updated-Lagrangian checkpoint";
+        let (kernel, ck) = decode_solver::<Self, D>(bytes, MAGIC, FORMAT_VERSION, what)?;
         Ok(SolverCheckpoint { kernel, ..ck })
     }
 }

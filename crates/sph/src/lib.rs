@@ -8,6 +8,8 @@
 #![warn(missing_docs)]
 
 pub mod checkpoint;
+pub mod contact;
+pub mod core;
 pub mod diagnostics;
 pub mod equations;
 pub mod error;
@@ -20,12 +22,15 @@ pub mod motion;
 pub mod neighbours;
 pub mod particles;
 mod setup;
+pub mod simulation;
 pub mod solver;
 pub mod timestep;
 pub mod total_lagrangian;
 
+pub use core::{Formulation, SphSolver};
 pub use error::SphError;
 pub use kernel::{CubicSpline, Kernel, WendlandC2};
 pub use material::{ElasticMaterial, StressState};
 pub use math::{Matrix, Real, Vector};
-pub use solver::{BodySetup, Simulation, Solver, SolverSettings};
+pub use simulation::Simulation;
+pub use solver::{BodySetup, Solver, SolverSettings};

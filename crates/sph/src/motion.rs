@@ -13,6 +13,7 @@
 //! 2D every torque and inertia is per metre of thickness.
 
 use crate::math::{Real, Vector};
+use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
 
 /// A body's rigid hub, as the set-up gives it ([`crate::BodySetup::hub`]).
@@ -173,16 +174,50 @@ impl<const D: usize> Hub<D> {
         }
     }
 
-    /// Kick: `omega += dt (T + T_r) / J`.
-    pub(crate) fn kick(&mut self, dt: Real) {
+    /// Turns the hub by `angle` without work (a prescribed rigid roll of the whole body).
+    pub(crate) fn turn(&mut self, angle: Real) {
+        self.state.angle += angle;
+    }
+}
+
+/// A rigid motion of some of a body's particles that the solver core applies in the leapfrog's kick and drift,
+/// instead of the particles' own accelerations. A body's particles are otherwise free, or held where their
+/// `fixed` flag is set (zero velocity, positions kept); a [`Hub`] turns its members about an axis.
+pub trait Motion<const D: usize> {
+    /// Kick: the motion's own velocity update, and its members' velocities.
+    fn kick(&mut self, dt: Real, particles: &mut Particles<D>);
+    /// Drift: the motion's own position update (its members are then placed by [`Motion::place`]).
+    fn drift(&mut self, dt: Real);
+    /// Places the members where the motion's state says, with their velocities.
+    fn place(&self, particles: &mut Particles<D>);
+    /// Measures what the rest of the body exerts on the members, from the accelerations of the last
+    /// evaluation, `acceleration(i)`.
+    fn measure(
+        &mut self,
+        particles: &Particles<D>,
+        acceleration: &(dyn Fn(usize) -> Vector<D> + Sync),
+    );
+}
+
+impl<const D: usize> Motion<D> for Hub<D> {
+    /// `omega += dt (T + T_r) / J`; the members get the rigid velocity at their positions.
+    fn kick(&mut self, dt: Real, particles: &mut Particles<D>) {
         if !self.locked {
             let inertia = self.own_inertia + self.added_inertia;
             self.state.omega += dt * (self.torque + self.state.reaction_torque) / inertia;
         }
+        for &i in &self.members {
+            let x = &particles.position[i as usize];
+            let r = [x[0] - self.centre[0], x[1] - self.centre[1]];
+            let v = &mut particles.velocity[i as usize];
+            *v = Vector::<D>::zeros();
+            v[0] = -self.state.omega * r[1];
+            v[1] = self.state.omega * r[0];
+        }
     }
 
-    /// Drift: `theta += dt omega`, with the work of the applied torque.
-    pub(crate) fn drift(&mut self, dt: Real) {
+    /// `theta += dt omega`, with the work of the applied torque.
+    fn drift(&mut self, dt: Real) {
         if !self.locked {
             let turn = dt * self.state.omega;
             self.state.angle += turn;
@@ -190,45 +225,29 @@ impl<const D: usize> Hub<D> {
         }
     }
 
-    /// Turns the hub by `angle` without work (a prescribed rigid roll of the whole body).
-    pub(crate) fn turn(&mut self, angle: Real) {
-        self.state.angle += angle;
-    }
-
-    /// Places the members rigidly at the current angle, with the rigid velocity.
-    pub(crate) fn place(&self, position: &mut [Vector<D>], velocity: &mut [Vector<D>]) {
+    /// The members rigidly at the current angle, with the rigid velocity.
+    fn place(&self, particles: &mut Particles<D>) {
         let (s, c) = self.state.angle.sin_cos();
         for (&i, a) in self.members.iter().zip(&self.arms) {
             let r = [c * a[0] - s * a[1], s * a[0] + c * a[1]];
-            let (x, v) = (&mut position[i as usize], &mut velocity[i as usize]);
+            let x = &mut particles.position[i as usize];
             x[0] = self.centre[0] + r[0];
             x[1] = self.centre[1] + r[1];
+            let v = &mut particles.velocity[i as usize];
             *v = Vector::<D>::zeros();
             v[0] = -self.state.omega * r[1];
             v[1] = self.state.omega * r[0];
         }
     }
 
-    /// Sets the members' rigid velocities at the current angular velocity (their positions unchanged).
-    pub(crate) fn place_velocities(&self, position: &[Vector<D>], velocity: &mut [Vector<D>]) {
-        for &i in &self.members {
-            let x = &position[i as usize];
-            let r = [x[0] - self.centre[0], x[1] - self.centre[1]];
-            let v = &mut velocity[i as usize];
-            *v = Vector::<D>::zeros();
-            v[0] = -self.state.omega * r[1];
-            v[1] = self.state.omega * r[0];
-        }
-    }
-
-    /// The reaction torque from the members' accelerations `acceleration(i)` (elastic and contact).
-    pub(crate) fn measure_reaction(
+    /// The reaction torque `T_r = sum_hub (x_i - c) x m_i a_i`.
+    fn measure(
         &mut self,
-        position: &[Vector<D>],
-        mass: &[Real],
-        acceleration: impl Fn(usize) -> Vector<D>,
+        particles: &Particles<D>,
+        acceleration: &(dyn Fn(usize) -> Vector<D> + Sync),
     ) {
         // Serial and in member order: the sum is the same for any thread count.
+        let (position, mass) = (&particles.position, &particles.mass);
         self.state.reaction_torque = self
             .members
             .iter()

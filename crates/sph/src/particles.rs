@@ -36,6 +36,24 @@ impl<const D: usize> Particles<D> {
         self.position.len()
     }
 
+    /// The length of every field, named: each must be [`Particles::len`] (a checkpoint's particles are checked
+    /// against it).
+    pub fn field_lengths(&self) -> [(&'static str, usize); 11] {
+        [
+            ("positions", self.position.len()),
+            ("velocities", self.velocity.len()),
+            ("masses", self.mass.len()),
+            ("densities", self.density.len()),
+            ("stresses", self.stress.len()),
+            ("sigma_zz values", self.stress_zz.len()),
+            ("body ids", self.body.len()),
+            ("fixed flags", self.fixed.len()),
+            ("depths", self.depth.len()),
+            ("normals", self.normal.len()),
+            ("original indices", self.original_index.len()),
+        ]
+    }
+
     /// True when there are no particles.
     pub fn is_empty(&self) -> bool {
         self.position.is_empty()

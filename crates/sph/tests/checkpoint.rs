@@ -172,13 +172,14 @@ fn old_format(magic: &[u8; 8]) -> Vec<u8> {
 
 #[test]
 fn checkpoints_of_the_old_byte_format_are_refused_naming_the_format() {
-    let expected = "format version 2, this build reads format version 3";
+    // The updated-Lagrangian format is at version 4 (version 3 had no shared core state).
+    let expected = "format version 2, this build reads format version 4";
     match SolverCheckpoint::<2>::from_bytes(&old_format(b"SPHSTATE")) {
         Err(CheckpointError::Corrupt(m)) => assert!(m.contains(expected), "{m}"),
         other => panic!("{other:?}"),
     }
-    // The total-Lagrangian format is at version 4 (version 3 had no hubs).
-    let expected = "format version 2, this build reads format version 4";
+    // The total-Lagrangian format is at version 5 (version 3 had no hubs, version 4 no shared core state).
+    let expected = "format version 2, this build reads format version 5";
     match TlCheckpoint::<2>::from_bytes(&old_format(b"SPHTLSTA")) {
         Err(CheckpointError::Corrupt(m)) => assert!(m.contains(expected), "{m}"),
         other => panic!("{other:?}"),

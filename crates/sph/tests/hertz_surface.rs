@@ -68,7 +68,10 @@ fn study(dx: f64, speed: f64, end: f64, print_curve: bool) -> HertzRun {
         if force <= 0.0 {
             continue;
         }
-        let p_max = solver.contact_surfaces().max_pressure();
+        let p_max = solver
+            .contact_surfaces()
+            .expect("surface contact")
+            .max_pressure();
         let b = (4.0 * force * r / (std::f64::consts::PI * e_star)).sqrt();
         widest = widest.max(b);
         let p0 = (force * e_star / (std::f64::consts::PI * r)).sqrt();

@@ -78,7 +78,7 @@ fn contact_patch_test_unlike_spacings_uniform_pressure_at_rho_c_v_over_2() {
         if solver.time() < 0.4e-6 {
             continue;
         }
-        let surfaces = solver.contact_surfaces();
+        let surfaces = solver.contact_surfaces().expect("surface contact");
         let pressures = surfaces.pressures();
         let middle: Vec<f64> = surfaces
             .positions()

@@ -1,0 +1,72 @@
+//! What the application reads from a running simulation, whatever its formulation ([`Simulation`]); the
+//! solver core ([`crate::core::SphSolver`]) implements it once for every formulation.
+
+use crate::equations::constitutive::invariants;
+use crate::equations::pair::KernelRadii;
+use crate::error::SphError;
+use crate::kernel::Kernel;
+use crate::math::{Real, Vector};
+use crate::particles::Particles;
+use crate::setup::BodyInfo;
+
+/// What the application reads from a running simulation, whatever its formulation: the state, the step, and
+/// the contact forces. Diagnostics, interpolation and outputs work on any implementation.
+pub trait Simulation<const D: usize> {
+    /// The smoothing kernel.
+    type Kernel: Kernel;
+    /// The particles; `stress` is the Cauchy stress.
+    fn particles(&self) -> &Particles<D>;
+    /// The bodies.
+    fn bodies(&self) -> &[BodyInfo];
+    /// Kernel radii (h is used for interpolation).
+    fn radii(&self) -> &KernelRadii;
+    /// The smoothing length of each particle where they differ (graded particles), m; `None`: `radii().h` for
+    /// all.
+    fn smoothing_lengths(&self) -> Option<&[Real]> {
+        None
+    }
+    /// Simulated time, s.
+    fn time(&self) -> Real;
+    /// Steps taken.
+    fn step_count(&self) -> u64;
+    /// Advances one step; returns its size.
+    fn step(&mut self) -> Result<Real, SphError>;
+    /// Contact force on each body, N (N/m in 2D).
+    fn contact_forces(&self) -> Vec<Vector<D>>;
+    /// The time step without particle motion, s.
+    fn nominal_dt(&self) -> Real;
+    /// Which particles felt a force from another body in the last step.
+    fn in_contact(&self) -> Vec<bool>;
+    /// Strain energy of each body as the formulation defines it, J (J/m in 2D). By default the linear elastic
+    /// `sum_i V_i w(sigma_i)` of the particles' stresses (the updated-Lagrangian formulation's Hooke law); the
+    /// total-Lagrangian formulation gives its St Venant-Kirchhoff energy `sum_i V0_i w(F_i)`.
+    fn strain_energies(&self) -> Vec<Real> {
+        let p = self.particles();
+        let mut out = vec![0.0; self.bodies().len()];
+        for i in 0..p.len() {
+            let b = p.body[i] as usize;
+            let (ss, tr) = invariants(&p.stress[i], p.stress_zz[i]);
+            out[b] += p.volume(i) * self.bodies()[b].material.strain_energy_density(ss, tr);
+        }
+        out
+    }
+    /// Energy held by a formulation's stabilisation (the total-Lagrangian hourglass control), J (J/m in 2D): part
+    /// of the conserved total where the stabilisation has a potential; 0 for a formulation without one.
+    fn stabilisation_energy(&self) -> Real {
+        0.0
+    }
+    /// Largest normal contact pressure of the last evaluation, Pa: the surface contact's traction, or for the
+    /// particle contacts the largest contact force on one particle over dx^(D-1); 0 without contact.
+    fn max_contact_pressure(&self) -> Real {
+        0.0
+    }
+    /// With a surface contact: the deepest penetration of one body's surface into another's in the last
+    /// evaluation (m) and the particle carrying that surface point; `None` for contacts between particles.
+    fn surface_penetration(&self) -> Option<(Real, usize)> {
+        None
+    }
+    /// The rigid hubs on their axes ([`crate::motion`]); none by default.
+    fn hubs(&self) -> &[crate::motion::Hub<D>] {
+        &[]
+    }
+}
