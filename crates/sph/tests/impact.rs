@@ -114,29 +114,36 @@ fn equal_block_impact_interface_stress_and_separation() {
     assert!(rec.max_tension_across_contact < 0.05 * impact_force);
 }
 
+/// The largest relative deviation of a run's energy from its initial value.
+fn energy_deviation(rec: &ImpactRecord) -> f64 {
+    let e0 = rec.energy.first().unwrap().1;
+    rec.energy
+        .iter()
+        .map(|(_, e)| (e / e0 - 1.0).abs())
+        .fold(0.0, f64::max)
+}
+
+/// With the artificial stress on and the viscosity off, reported only (docs/validation.md: 2.26%): the
+/// artificial stress does work that is not in the kinetic + strain energy.
+#[test]
+#[ignore = "reported, not asserted; run with --ignored"]
+fn energy_with_artificial_stress_is_reported() {
+    let mut settings = SolverSettings::paper(DX);
+    settings.viscosity = None;
+    let rec = run_impact(settings, NX, NY, V_REL, 2.2 * return_time());
+    println!(
+        "with artificial stress on (its work is not in the energy): largest deviation {:.3}%",
+        100.0 * energy_deviation(&rec)
+    );
+}
+
 #[test]
 fn energy_is_conserved_without_artificial_viscosity() {
     let mut settings = SolverSettings::paper(DX);
     settings.viscosity = None;
-    let rec = run_impact(settings.clone(), NX, NY, V_REL, 2.2 * return_time());
-    let e0 = rec.energy.first().unwrap().1;
-    let worst = rec
-        .energy
-        .iter()
-        .map(|(_, e)| (e / e0 - 1.0).abs())
-        .fold(0.0, f64::max);
-    println!(
-        "with artificial stress on (its work is not in the energy): largest deviation {:.3}%",
-        100.0 * worst
-    );
     settings.artificial_stress = None;
     let plain = run_impact(settings, NX, NY, V_REL, 2.2 * return_time());
-    let e0p = plain.energy.first().unwrap().1;
-    let worst_plain = plain
-        .energy
-        .iter()
-        .map(|(_, e)| (e / e0p - 1.0).abs())
-        .fold(0.0, f64::max);
+    let worst_plain = energy_deviation(&plain);
     println!(
         "kinetic + strain energy without artificial terms: largest deviation {:.3}%",
         100.0 * worst_plain

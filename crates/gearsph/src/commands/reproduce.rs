@@ -1,6 +1,8 @@
 //! `gearsph reproduce`: the paper's study at 60, 120 and 240 rpm, its figures overlaid, and `report.md`; by
-//! default run twice, with the paper's scheme and with the scheme docs/validation.md recommends.
+//! default run twice, with the paper's scheme and with the scheme docs/validation.md recommends; with the
+//! recommended scheme, also the impact of the gears on their axes (`reproduce_axes`).
 
+use super::reproduce_axes::axes_section;
 use super::run_cmd::{command_line, embedded_case, print_result_line, set_threads};
 use crate::gear_stress::hertz_deviation;
 use crate::report::study_figures;
@@ -158,6 +160,10 @@ pub fn reproduce_command(a: &ReproduceArgs) -> AppResult<()> {
         ));
         if a.fine && !a.three_d && scheme.subdir == RECOMMENDED.subdir {
             report.push_str(&convergence_section(a, &out.join("convergence"))?);
+        }
+        if !a.three_d && scheme.subdir == RECOMMENDED.subdir {
+            let sector = runs.last().map(|r| &r.1);
+            report.push_str(&axes_section(a, &a.out.join("gears-on-axes"), sector)?);
         }
     }
     if a.scheme == Scheme::Both {

@@ -1,0 +1,211 @@
+//! The section of `gearsph reproduce` on the impact of gears on their axes: the paper's pair at 240 rpm with the
+//! driver carrying its whole gear's moment of inertia and the driven gear on its axis against its own (the
+//! embedded case `gears-on-axes`, with three teeth per gear), run through the first peak of the contact force,
+//! against the two-inertia
+//! lumped model with the potential-energy stiffness of the tooth pair at the first contact (docs/mesh.md):
+//! `F = v_rel sqrt(k m_eq)`, `m_eq = J1 J2 / (J1 r_b2^2 + J2 r_b1^2)`, at a quarter period
+//! `(pi / 2) sqrt(m_eq / k)`.
+
+use super::reproduce::ReproduceArgs;
+use super::run_cmd::{command_line, embedded_case, print_result_line};
+use crate::case::{Case, ContactPoint};
+use crate::figures::{plot_lines, LinePlot, Series};
+use crate::run::{run_case, RunOptions, RunResult};
+use crate::{model, AppError, AppResult};
+use gear::mesh_stiffness::{tooth_pair_stiffness, MeshStiffnessParams};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// How far past the lumped model's quarter period the run goes: far enough to pass the SPH peak.
+const RUN_QUARTER_PERIODS: f64 = 1.4;
+
+/// The lumped model of an impact on axes.
+struct LumpedImpact {
+    /// Equivalent mass along the line of action, kg/m.
+    m_eq: f64,
+    /// Relative speed along the line of action, m/s.
+    v_rel: f64,
+    /// The tooth pair's stiffness at the first contact (potential-energy model), N/m^2.
+    stiffness: f64,
+}
+
+impl LumpedImpact {
+    fn peak_force(&self) -> f64 {
+        self.v_rel * (self.stiffness * self.m_eq).sqrt()
+    }
+
+    fn quarter_period(&self) -> f64 {
+        0.5 * std::f64::consts::PI * (self.m_eq / self.stiffness).sqrt()
+    }
+}
+
+/// The lumped model of `case` (a gear pair with both gears on their axes).
+fn lumped_impact(case: &Case) -> AppResult<LumpedImpact> {
+    let m = model::build::<2>(case)?;
+    let g = m
+        .gear
+        .as_ref()
+        .ok_or_else(|| AppError::bad_input("the axes section needs a gear pair"))?;
+    let [Some(h1), Some(h2)] = g.hubs else {
+        return Err(AppError::bad_input(
+            "the axes section needs both gears on their axes",
+        ));
+    };
+    let (rb1, rb2) = (h1.base_radius, h2.base_radius);
+    let (j1, j2) = (h1.inertia, h2.inertia);
+    let spec = case
+        .gear_pair
+        .as_ref()
+        .expect("a gear model has a gear pair");
+    let roll = match spec.contact {
+        ContactPoint::Pitch => g.pair.working_pressure_angle().tan(),
+        ContactPoint::RollAngleDeg(deg) => deg.to_radians(),
+    };
+    let material = case
+        .material(&spec.material)
+        .ok_or_else(|| AppError::bad_input("the gear pair's material is not defined"))?
+        .elastic();
+    let bore = |r: f64| spec.bore * r;
+    let params = MeshStiffnessParams::new(
+        material.youngs_modulus,
+        material.poisson_ratio,
+        [
+            bore(g.pair.driver().reference_radius()),
+            bore(g.pair.driven().reference_radius()),
+        ],
+    );
+    let stiffness = tooth_pair_stiffness(&g.pair, roll, &params)
+        .map_err(|e| AppError::bad_input(format!("the lumped model's stiffness: {e}")))?
+        .k_total;
+    Ok(LumpedImpact {
+        m_eq: j1 * j2 / (j1 * rb2 * rb2 + j2 * rb1 * rb1),
+        v_rel: g.driver_omega.abs() * rb1,
+        stiffness,
+    })
+}
+
+/// The largest contact force of a run and when, N/m and s.
+fn force_peak(r: &RunResult) -> (f64, f64) {
+    let t = r.history.column("time_s").unwrap_or_default();
+    let f = r.history.column("contact_force_n").unwrap_or_default();
+    t.iter()
+        .zip(&f)
+        .fold((0.0, f64::NAN), |(p, at), (&t, &f)| match f > p {
+            true => (f, t),
+            false => (p, at),
+        })
+}
+
+/// Runs the gears-on-axes case into `out` and returns its report section; `sector` is the 240 rpm run of the
+/// free driver sector against the held rim (the recommended scheme), if it was run, for comparison.
+pub fn axes_section(
+    a: &ReproduceArgs,
+    out: &Path,
+    sector: Option<&RunResult>,
+) -> AppResult<String> {
+    // Three teeth per gear: a one-tooth sector held at its radial cuts is stiffer than a tooth of the whole gear.
+    let mut overrides = vec!["gear_pair.teeth=3".to_string()];
+    overrides.extend(a.set.iter().cloned());
+    let probe = embedded_case("gears-on-axes", &overrides)?;
+    let lumped = lumped_impact(&probe)?;
+    let end = RUN_QUARTER_PERIODS * lumped.quarter_period();
+    overrides.push(format!("solver.end_time={end:e}"));
+    overrides.push("output.profile_times=[]".to_string());
+    let case = embedded_case("gears-on-axes", &overrides)?;
+    println!(
+        "running gears-on-axes (240 rpm, both gears on their axes, 0-{:.0} us) ...",
+        end * 1e6
+    );
+    let opts = RunOptions {
+        out_dir: out.to_path_buf(),
+        force: a.force,
+        progress: true,
+        figures: true,
+        command_line: command_line(),
+    };
+    let r = run_case(&case, &opts)?;
+    print_result_line(out, &r.summary);
+    let (peak, at) = force_peak(&r);
+    let (f_model, t_model) = (lumped.peak_force(), lumped.quarter_period());
+    let mut s = String::from(
+        "\n## Gears on their axes (240 rpm)\n\nThe driver carries its whole gear's moment of inertia and the \
+         driven gear turns on its axis against its own (case `gears-on-axes`), instead of a free one-tooth sector \
+         striking a held rim. Against the two-inertia lumped model F = v_rel sqrt(k m_eq), at a quarter period \
+         (pi/2) sqrt(m_eq / k), with k the potential-energy stiffness of the tooth pair at the first contact \
+         (docs/mesh.md):\n\n| | peak contact force [N/m] | at [us] |\n|---|---|---|\n",
+    );
+    let _ = writeln!(
+        s,
+        "| lumped model (m_eq {:.3} kg/m, v_rel {:.4} m/s, k {:.2} N/(mm um)) | {f_model:.4e} | {:.2} |",
+        lumped.m_eq,
+        lumped.v_rel,
+        lumped.stiffness * 1e-9,
+        t_model * 1e6
+    );
+    let _ = writeln!(
+        s,
+        "| SPH, gears on their axes ({} particles) | {peak:.4e} ({:+.1}%) | {:.2} ({:+.1}%) |",
+        r.summary["particles"],
+        100.0 * (peak / f_model - 1.0),
+        at * 1e6,
+        100.0 * (at / t_model - 1.0)
+    );
+    let mut series = vec![history_series(&r, "gears on their axes")];
+    // The lumped model's force, F sin(pi t / (2 T_quarter)), at the run's rows.
+    let mut model_curve = history_series(&r, "two-inertia lumped model");
+    model_curve.y = model_curve
+        .x
+        .iter()
+        .map(|t_us| f_model * (0.5 * std::f64::consts::PI * t_us * 1e-6 / t_model).sin())
+        .collect();
+    series.push(model_curve);
+    if let Some(sector) = sector {
+        let (p, t) = force_peak(sector);
+        let _ = writeln!(
+            s,
+            "| SPH, free sector against the held rim (0-{:.0} us) | {p:.4e} | {:.2} |",
+            sector
+                .history
+                .column("time_s")
+                .unwrap_or_default()
+                .last()
+                .copied()
+                .unwrap_or(f64::NAN)
+                * 1e6,
+            t * 1e6
+        );
+        series.push(history_series(sector, "free sector, held rim"));
+    }
+    let figure = out.join("figures").join("contact_force_on_axes.png");
+    plot_lines(
+        &figure,
+        &LinePlot {
+            title: "Contact force, 240 rpm: gears on their axes and the free sector".into(),
+            x_label: "time [us]".into(),
+            y_label: "contact force [N/m]".into(),
+            series,
+            vlines: vec![(t_model * 1e6, "lumped quarter period".into())],
+        },
+    )?;
+    let _ = writeln!(
+        s,
+        "\nThe free sector's own small inertia sets its force history; on their axes the gears' inertias make the \
+         impact slower and stronger. Figure: `{}`.",
+        figure.display()
+    );
+    Ok(s)
+}
+
+/// The contact force history of a run as a curve, time in us.
+fn history_series(r: &RunResult, label: &str) -> Series {
+    Series {
+        label: label.into(),
+        x: r.history
+            .column("time_s")
+            .unwrap_or_default()
+            .iter()
+            .map(|t| t * 1e6)
+            .collect(),
+        y: r.history.column("contact_force_n").unwrap_or_default(),
+    }
+}
