@@ -8,6 +8,7 @@ mod common;
 use common::run_bin;
 use gear::mesh_stiffness::{mesh_stiffness, MeshStiffnessParams};
 use gearsph::case::Case;
+use gearsph::mesh::statics::TangentMode;
 use gearsph::mesh::{run_mesh, MeshLoad, MeshOptions, RESIDUAL_TOLERANCE};
 use gearsph::model;
 
@@ -28,6 +29,7 @@ fn mesh_stiffness_matches_the_potential_energy_model() {
         roll_angles: None,
         max_iterations: 50,
         progress: None,
+        tangent: TangentMode::Split,
     };
     let result = run_mesh(&case, &opts).unwrap();
     let gp = case.gear_pair.as_ref().unwrap();

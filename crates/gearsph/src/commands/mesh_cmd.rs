@@ -4,6 +4,7 @@ use crate::case::load_case;
 use crate::commands::gear_cmd::parse_line_load;
 use crate::commands::run_cmd::set_threads;
 use crate::mesh::outputs::{summary, write_figures, write_mesh_csv};
+use crate::mesh::statics::TangentMode;
 use crate::mesh::{run_mesh, MeshLoad, MeshOptions};
 use crate::output::write_atomic;
 use crate::{AppError, AppResult};
@@ -39,6 +40,11 @@ pub struct MeshArgs {
     /// Most Newton iterations per equilibrium.
     #[arg(long = "max-iterations", default_value_t = 50)]
     pub max_iterations: usize,
+    /// Assemble the whole tangent stiffness by finite differences of the full forces whenever the contact
+    /// changes, instead of the bodies' tangent once and the contact's block apart: the reference method, some
+    /// 30 times slower; the equilibrium is the same within the residual tolerance.
+    #[arg(long = "full-tangent")]
+    pub full_tangent: bool,
 }
 
 fn parse_torque(text: &str) -> Result<f64, String> {
@@ -134,6 +140,11 @@ pub fn mesh_command(a: &MeshArgs) -> AppResult<()> {
         roll_angles: None,
         max_iterations: a.max_iterations,
         progress: Some(progress),
+        tangent: if a.full_tangent {
+            TangentMode::Full
+        } else {
+            TangentMode::Split
+        },
     };
     let result = run_mesh(&case, &opts)?;
     write_mesh_csv(&result, &out)?;

@@ -21,7 +21,7 @@ use crate::model::{self, GearModel};
 use crate::{AppError, AppResult};
 use sph::total_lagrangian::TotalLagrangianSolver;
 use sph::{CubicSpline, Kernel, WendlandC2};
-use statics::StaticProblem;
+use statics::{StaticCost, StaticProblem, TangentMode};
 
 /// The relative load error at which a position is accepted.
 pub const LOAD_TOLERANCE: f64 = 0.01;
@@ -53,6 +53,8 @@ pub struct MeshOptions {
     pub max_iterations: usize,
     /// Called after each position with (positions done, positions).
     pub progress: Option<fn(usize, usize)>,
+    /// How the tangent stiffness of the Newton iterations is built (the equilibrium does not depend on it).
+    pub tangent: TangentMode,
 }
 
 /// The equilibrium at one roll position.
@@ -93,6 +95,8 @@ pub struct MeshResult {
     pub particles: usize,
     /// Wall time, s.
     pub wall_time: f64,
+    /// What the static solves cost.
+    pub cost: StaticCost,
 }
 
 impl MeshResult {
@@ -195,7 +199,7 @@ fn run_with<K: Kernel>(case: &Case, opts: &MeshOptions) -> AppResult<MeshResult>
     let gm = model.gear.clone().expect("a gear model");
     let spin = gm.placement.driver_spin;
     let centres = [gm.placement.driver.centre, gm.placement.driven.centre];
-    let mut problem = StaticProblem::new(&mut solver, 2.0 * model.settings.spacing);
+    let mut problem = StaticProblem::new(&mut solver, 2.0 * model.settings.spacing, opts.tangent);
     let fillets = fillet_storage(problem.solver(), &model);
     // First guess of the stiffness: 1.5e10 N/m^2 (typical of steel spur gears).
     let mut approach = 0.0;
@@ -208,6 +212,7 @@ fn run_with<K: Kernel>(case: &Case, opts: &MeshOptions) -> AppResult<MeshResult>
             let turn = roll - roll_of(k - 1);
             problem.turn_body(0, centres[0], spin * turn);
             problem.turn_body(1, centres[1], -spin * turn * r_b1 / r_b2);
+            problem.contact_moved();
         }
         let at = Position {
             roll,
@@ -222,12 +227,14 @@ fn run_with<K: Kernel>(case: &Case, opts: &MeshOptions) -> AppResult<MeshResult>
             report(k + 1, rolls.len());
         }
     }
+    let cost = problem.cost();
     Ok(MeshResult {
         points,
         line_load,
         gear: gm,
         particles: model.particle_count(),
         wall_time: start.elapsed().as_secs_f64(),
+        cost,
     })
 }
 

@@ -90,6 +90,16 @@ pub fn summary(result: &MeshResult, extra: Value) -> Value {
         "peak_contact_pressure_pa": max(&|p| p.max_contact_pressure),
         "max_residual": max(&|p| p.residual),
         "force_evaluations": pts.iter().map(|p| p.steps).sum::<u64>(),
+        "cost": {
+            "tangent_assemblies": result.cost.assemblies,
+            "tangent_assembly_time_s": result.cost.assembly_time,
+            "contact_blocks": result.cost.contact_blocks,
+            "contact_block_time_s": result.cost.contact_time,
+            "factorisations": result.cost.factorisations,
+            "factorisation_time_s": result.cost.factor_time,
+            "newton_iterations": result.cost.iterations,
+            "newton_iteration_time_s": result.cost.iteration_time,
+        },
     });
     if let (Some(map), Value::Object(more)) = (s.as_object_mut(), extra) {
         map.extend(more);

@@ -25,6 +25,7 @@ pub mod deformation;
 pub mod forces;
 pub mod hourglass;
 pub mod reference;
+mod static_contact;
 
 use crate::equations::momentum::Acceleration;
 use crate::equations::pair::KernelRadii;
