@@ -64,6 +64,56 @@ fn mesh_stiffness_matches_the_potential_energy_model() {
     }
 }
 
+/// The split tangent (the bodies' tangent assembled once, the contact's block apart) reaches the same equilibrium
+/// as the whole tangent assembled by differences of the full forces at every stall (the reference), since both
+/// stop on the same residual of the full forces: one position in single contact at 0.8 mm spacing (CI size).
+#[test]
+fn split_tangent_gives_the_equilibrium_of_the_full_tangent() {
+    let text = gearsph::case::embedded::get("gears-on-axes").unwrap().text;
+    let case = Case::from_toml(
+        text,
+        "gears-on-axes",
+        &["discretization.spacing=0.8e-3".to_string()],
+    )
+    .unwrap();
+    let run = |tangent| {
+        let opts = MeshOptions {
+            load: MeshLoad::LineLoad(2e5),
+            positions: 1,
+            roll_angles: Some(vec![18.94f64.to_radians()]),
+            max_iterations: 50,
+            progress: None,
+            tangent,
+        };
+        run_mesh(&case, &opts).unwrap()
+    };
+    let (split, full) = (run(TangentMode::Split), run(TangentMode::Full));
+    let (s, f) = (&split.points[0], &full.points[0]);
+    let deviation = s.mesh_stiffness / f.mesh_stiffness - 1.0;
+    println!(
+        "split tangent: {:.4} N/(mm um), residual {:.2e}, {:.1} s; full tangent: {:.4}, residual {:.2e}, {:.1} s: \
+         {:+.4}%; root stress {:.2} / {:.2} MPa against {:.2} / {:.2}",
+        1e-9 * s.mesh_stiffness,
+        s.residual,
+        split.wall_time,
+        1e-9 * f.mesh_stiffness,
+        f.residual,
+        full.wall_time,
+        100.0 * deviation,
+        1e-6 * s.root_stress[0],
+        1e-6 * s.root_stress[1],
+        1e-6 * f.root_stress[0],
+        1e-6 * f.root_stress[1]
+    );
+    assert!(s.residual < RESIDUAL_TOLERANCE && f.residual < RESIDUAL_TOLERANCE);
+    assert!(deviation.abs() < 0.005, "{deviation}");
+    for k in 0..2 {
+        assert!((s.root_stress[k] / f.root_stress[k] - 1.0).abs() < 0.005);
+    }
+    assert_eq!(s.pairs_in_contact, f.pairs_in_contact);
+    assert_eq!(split.cost.assemblies, 1);
+}
+
 /// Bad flags exit with code 2 and name the flag.
 #[test]
 fn bad_mesh_flags_are_refused_naming_the_flag() {

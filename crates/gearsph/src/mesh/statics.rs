@@ -24,7 +24,8 @@
 //! against.
 
 use faer::prelude::*;
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{ops, SparseColMat, Triplet};
 use sph::total_lagrangian::TotalLagrangianSolver;
 use sph::{Kernel, Simulation, Vector};
 use std::collections::HashMap;
@@ -102,7 +103,7 @@ pub struct StaticCost {
 
 /// The bodies' tangent: the lower half of its symmetric part, in the frame of each body when it was assembled.
 struct BodyTangent {
-    triplets: Vec<Triplet<usize, usize, f64>>,
+    matrix: SparseColMat<usize, f64>,
 }
 
 /// The static problem: the solver, its free particles and the coupling radii.
@@ -120,7 +121,12 @@ pub struct StaticProblem<'a, K: Kernel> {
     body_reach: f64,
     mode: TangentMode,
     body_tangent: Option<BodyTangent>,
-    tangent: Option<faer::sparse::linalg::solvers::Llt<usize, f64>>,
+    tangent: Option<Llt<usize, f64>>,
+    /// The symbolic factorisation of the last tangent ([`TangentMode::Split`]: kept while the body tangent and
+    /// the contact block's pattern stay).
+    symbolic: Option<SymbolicLlt<usize>>,
+    /// The union of the contact blocks' patterns since the contact last moved, zero-valued.
+    contact_pattern: Option<SparseColMat<usize, f64>>,
     /// The angle each body has been turned rigidly since the (body) tangent was assembled, rad: the elastic
     /// tangent of a turned body is the assembled one turned with it, `R K R^T`.
     turned: Vec<f64>,
@@ -173,6 +179,8 @@ impl<'a, K: Kernel> StaticProblem<'a, K> {
             mode,
             body_tangent: None,
             tangent: None,
+            symbolic: None,
+            contact_pattern: None,
             turned: vec![0.0; bodies],
             cost: StaticCost::default(),
         }
@@ -199,6 +207,7 @@ impl<'a, K: Kernel> StaticProblem<'a, K> {
     pub fn contact_moved(&mut self) {
         if self.mode == TangentMode::Split {
             self.tangent = None;
+            self.contact_pattern = None;
         }
     }
 
@@ -428,20 +437,29 @@ impl<'a, K: Kernel> StaticProblem<'a, K> {
     /// Builds and factors the tangent at the current configuration; with [`TangentMode::Split`] the body
     /// tangent is assembled only if there is none or `body_too`.
     fn assemble(&mut self, body_too: bool) -> Result<(), StaticError> {
-        let triplets = match self.mode {
+        let n = 2 * self.free.len();
+        let singular = |e: &dyn std::fmt::Debug| StaticError::Singular(format!("{e:?}"));
+        let matrix = match self.mode {
             TangentMode::Full => {
                 let t0 = Instant::now();
                 let triplets = self.difference(Differenced::Total, self.reach);
                 self.turned.fill(0.0);
                 self.cost.assemblies += 1;
                 self.cost.assembly_time += t0.elapsed().as_secs_f64();
-                triplets
+                let t0 = Instant::now();
+                let matrix = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &triplets)
+                    .map_err(|e| singular(&e))?;
+                self.cost.factor_time += t0.elapsed().as_secs_f64();
+                matrix
             }
             TangentMode::Split => {
                 if body_too || self.body_tangent.is_none() {
                     let t0 = Instant::now();
                     let triplets = self.difference(Differenced::Internal, self.body_reach);
-                    self.body_tangent = Some(BodyTangent { triplets });
+                    let matrix = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &triplets)
+                        .map_err(|e| singular(&e))?;
+                    self.body_tangent = Some(BodyTangent { matrix });
+                    self.symbolic = None;
                     self.turned.fill(0.0);
                     self.cost.assemblies += 1;
                     self.cost.assembly_time += t0.elapsed().as_secs_f64();
@@ -450,20 +468,43 @@ impl<'a, K: Kernel> StaticProblem<'a, K> {
                 let contact = self.contact_block();
                 self.cost.contact_blocks += 1;
                 self.cost.contact_time += t0.elapsed().as_secs_f64();
-                let body = &self.body_tangent.as_ref().expect("assembled").triplets;
-                let mut all = Vec::with_capacity(body.len() + contact.len());
-                all.extend_from_slice(body);
-                all.extend(contact);
-                all
+                let t0 = Instant::now();
+                let mut block = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &contact)
+                    .map_err(|e| singular(&e))?;
+                // The contact block's pattern grows to hold the patterns of the blocks since the contact last
+                // moved, so that while it does not grow the factorisation's symbolic part is kept.
+                if let Some(pattern) = &self.contact_pattern {
+                    block = ops::add(block.as_ref(), pattern.as_ref()).map_err(|e| singular(&e))?;
+                }
+                let mut pattern = block.clone();
+                pattern.val_mut().fill(0.0);
+                let same = |a: &SparseColMat<usize, f64>, b: &SparseColMat<usize, f64>| {
+                    a.symbolic().col_ptr() == b.symbolic().col_ptr()
+                        && a.symbolic().row_idx() == b.symbolic().row_idx()
+                };
+                if !self
+                    .contact_pattern
+                    .as_ref()
+                    .is_some_and(|p| same(p, &pattern))
+                {
+                    self.symbolic = None;
+                }
+                self.contact_pattern = Some(pattern);
+                let body = &self.body_tangent.as_ref().expect("assembled").matrix;
+                let matrix = ops::add(body.as_ref(), block.as_ref()).map_err(|e| singular(&e))?;
+                self.cost.factor_time += t0.elapsed().as_secs_f64();
+                matrix
             }
         };
         let t0 = Instant::now();
-        let n = 2 * self.free.len();
-        let matrix = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &triplets)
-            .map_err(|e| StaticError::Singular(format!("{e:?}")))?;
-        let llt = matrix
-            .sp_cholesky(faer::Side::Lower)
-            .map_err(|e| StaticError::Singular(format!("{e:?}")))?;
+        let symbolic = match (&self.symbolic, self.mode) {
+            (Some(s), TangentMode::Split) => s.clone(),
+            _ => SymbolicLlt::try_new(matrix.symbolic(), faer::Side::Lower)
+                .map_err(|e| singular(&e))?,
+        };
+        self.symbolic = Some(symbolic.clone());
+        let llt = Llt::try_new_with_symbolic(symbolic, matrix.as_ref(), faer::Side::Lower)
+            .map_err(|e| singular(&e))?;
         self.tangent = Some(llt);
         self.cost.factorisations += 1;
         self.cost.factor_time += t0.elapsed().as_secs_f64();
