@@ -66,14 +66,14 @@ fn mesh_stiffness_matches_the_potential_energy_model() {
 
 /// The split tangent (the bodies' tangent assembled once, the contact's block apart) reaches the same equilibrium
 /// as the whole tangent assembled by differences of the full forces at every stall (the reference), since both
-/// stop on the same residual of the full forces: one position in single contact at 0.8 mm spacing (CI size).
+/// stop on the same residual of the full forces: one position in single contact at 0.5 mm spacing (CI size).
 #[test]
 fn split_tangent_gives_the_equilibrium_of_the_full_tangent() {
     let text = gearsph::case::embedded::get("gears-on-axes").unwrap().text;
     let case = Case::from_toml(
         text,
         "gears-on-axes",
-        &["discretization.spacing=0.8e-3".to_string()],
+        &["discretization.spacing=0.5e-3".to_string()],
     )
     .unwrap();
     let run = |tangent| {
