@@ -272,8 +272,15 @@ fn solve_position<K: Kernel>(
             *approach += step;
             problem.turn_body(0, centre, spin * step / r_b1);
         }
+        // The solve measures the residual against the target and the point reports it against the load, which
+        // is accepted within LOAD_TOLERANCE of the target: solving to the tolerance times (1 - LOAD_TOLERANCE)
+        // keeps the reported residual below the tolerance.
         let solved = problem
-            .solve(at.target, RESIDUAL_TOLERANCE, opts.max_iterations)
+            .solve(
+                at.target,
+                RESIDUAL_TOLERANCE * (1.0 - LOAD_TOLERANCE),
+                opts.max_iterations,
+            )
             .map_err(|e| {
                 AppError::bad_input(format!(
                     "at roll angle {:.3} deg: {e}",
