@@ -28,6 +28,7 @@ pub mod forces;
 pub mod hourglass;
 pub mod reference;
 pub mod settings;
+mod static_contact;
 
 use crate::contact::{
     BodyContact, ContactInput, ContactModel, PenaltyContact, SurfaceContactModel,
