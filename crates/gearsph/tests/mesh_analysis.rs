@@ -12,17 +12,18 @@ use gearsph::mesh::statics::TangentMode;
 use gearsph::mesh::{run_mesh, MeshLoad, MeshOptions, RESIDUAL_TOLERANCE};
 use gearsph::model;
 
+/// The embedded gears-on-axes case (the paper's pair on its axes) at 0.5 mm spacing, the CI size.
+fn ci_case() -> Case {
+    let text = gearsph::case::embedded::get("gears-on-axes").unwrap().text;
+    let spacing = ["discretization.spacing=0.5e-3".to_string()];
+    Case::from_toml(text, "gears-on-axes", &spacing).unwrap()
+}
+
 /// The paper's pair on its axes at 0.5 mm spacing (CI size), two positions: a quarter and three quarters of a
 /// base pitch after the start of contact (double, then single contact for eps_alpha = 1.646).
 #[test]
 fn mesh_stiffness_matches_the_potential_energy_model() {
-    let text = gearsph::case::embedded::get("gears-on-axes").unwrap().text;
-    let case = Case::from_toml(
-        text,
-        "gears-on-axes",
-        &["discretization.spacing=0.5e-3".to_string()],
-    )
-    .unwrap();
+    let case = ci_case();
     let opts = MeshOptions {
         load: MeshLoad::LineLoad(2e5),
         positions: 2,
@@ -69,13 +70,7 @@ fn mesh_stiffness_matches_the_potential_energy_model() {
 /// stop on the same residual of the full forces: one position in single contact at 0.5 mm spacing (CI size).
 #[test]
 fn split_tangent_gives_the_equilibrium_of_the_full_tangent() {
-    let text = gearsph::case::embedded::get("gears-on-axes").unwrap().text;
-    let case = Case::from_toml(
-        text,
-        "gears-on-axes",
-        &["discretization.spacing=0.5e-3".to_string()],
-    )
-    .unwrap();
+    let case = ci_case();
     let run = |tangent| {
         let opts = MeshOptions {
             load: MeshLoad::LineLoad(2e5),

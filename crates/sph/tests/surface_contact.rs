@@ -224,3 +224,50 @@ fn surface_contact_results_do_not_depend_on_the_thread_count() {
     };
     assert_eq!(run(1), run(2));
 }
+
+/// Two blocks overlapping by a fifth of a spacing, with the surface or the particle-pair contact.
+fn pressed_blocks(surface: bool) -> TotalLagrangianSolver<sph::WendlandC2, 2> {
+    let dx = 0.5e-3;
+    let contact = match surface {
+        true => TlContact::Surface(SurfaceContactSettings::default()),
+        false => TlSettings::default().contact,
+    };
+    let tl = TlSettings {
+        contact,
+        ..TlSettings::default()
+    };
+    let lower = block_with_surface("lower", [-5e-3, -4e-3], 20, 8, dx, [0.0, 0.0]);
+    let upper = block_with_surface("upper", [-3e-3, -0.2 * dx], 12, 6, dx, [0.0, 0.0]);
+    TotalLagrangianSolver::new(SolverSettings::paper(dx), vec![lower, upper], tl).unwrap()
+}
+
+/// The contact accelerations of trial positions alone (`contact_accelerations_at`, for static solutions): at the
+/// solver's own positions those of its last evaluation, and at moved positions those of placing the particles
+/// there.
+#[test]
+fn contact_accelerations_at_trial_positions_match_a_full_evaluation() {
+    let dx = 0.5e-3;
+    for surface in [true, false] {
+        let mut solver = pressed_blocks(surface);
+        let x: Vec<sph::Vector<2>> = solver.particles().position.clone();
+        let mut out = vec![sph::Vector::<2>::zeros(); x.len()];
+        solver.contact_accelerations_at(&x, &mut out);
+        let own: Vec<sph::Vector<2>> = solver.accelerations().iter().map(|a| a.contact).collect();
+        let scale = own.iter().map(|a| a.norm()).fold(0.0, f64::max);
+        assert!(scale > 0.0);
+        for (a, b) in out.iter().zip(&own) {
+            assert!((a - b).norm() <= 1e-12 * scale, "{a} {b}");
+        }
+        let mut moved = x.clone();
+        for (i, y) in moved.iter_mut().enumerate() {
+            y[1] += 1e-3 * dx * ((i % 7) as f64 - 3.0);
+        }
+        solver.contact_accelerations_at(&moved, &mut out);
+        solver.place_particles(&moved);
+        let placed: Vec<sph::Vector<2>> =
+            solver.accelerations().iter().map(|a| a.contact).collect();
+        for (a, b) in out.iter().zip(&placed) {
+            assert!((a - b).norm() <= 1e-9 * scale, "surface {surface}: {a} {b}");
+        }
+    }
+}
