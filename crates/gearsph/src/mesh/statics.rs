@@ -24,7 +24,7 @@
 //! against.
 
 use faer::prelude::*;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::linalg::solvers::{Llt, Lu, SymbolicLlt, SymbolicLu};
 use faer::sparse::{ops, SparseColMat, Triplet};
 use sph::total_lagrangian::TotalLagrangianSolver;
 use sph::{Kernel, Simulation, Vector};
@@ -121,10 +121,14 @@ pub struct StaticProblem<'a, K: Kernel> {
     body_reach: f64,
     mode: TangentMode,
     body_tangent: Option<BodyTangent>,
-    tangent: Option<Llt<usize, f64>>,
+    tangent: Option<Factor>,
     /// The symbolic factorisation of the last tangent ([`TangentMode::Split`]: kept while the body tangent and
     /// the contact block's pattern stay).
-    symbolic: Option<SymbolicLlt<usize>>,
+    symbolic: Option<Symbolic>,
+    /// The tangent is factored whole by LU, not its symmetric part by Cholesky: graded models, whose
+    /// zeroth-order consistency correction is not the gradient of an energy, so that the symmetric part of
+    /// their tangent need not be positive definite.
+    unsymmetric: bool,
     /// The union of the contact blocks' patterns since the contact last moved, zero-valued.
     contact_pattern: Option<SparseColMat<usize, f64>>,
     /// The angle each body has been turned rigidly since the (body) tangent was assembled, rad: the elastic
@@ -168,6 +172,7 @@ impl<'a, K: Kernel> StaticProblem<'a, K> {
             .map(|h| h.iter().cloned().fold(f64::INFINITY, f64::min))
             .unwrap_or(solver.radii().h);
         let cell = smallest / solver.settings().smoothing_ratio;
+        let unsymmetric = smallest < solver.radii().h;
         let bodies = solver.bodies().len();
         StaticProblem {
             solver,
@@ -180,6 +185,7 @@ impl<'a, K: Kernel> StaticProblem<'a, K> {
             body_tangent: None,
             tangent: None,
             symbolic: None,
+            unsymmetric,
             contact_pattern: None,
             turned: vec![0.0; bodies],
             cost: StaticCost::default(),
@@ -323,7 +329,7 @@ impl<'a, K: Kernel> StaticProblem<'a, K> {
                     let Some(i) = source else { continue };
                     let col = 2 * self.slot[i] + d;
                     for (r, v) in df.iter().enumerate() {
-                        push_symmetric(&mut triplets, 2 * k + r, col, -v);
+                        push(&mut triplets, 2 * k + r, col, -v, self.unsymmetric);
                     }
                 }
                 for &i in members {
@@ -427,7 +433,13 @@ impl<'a, K: Kernel> StaticProblem<'a, K> {
             }
             for (r, row) in turned.iter().enumerate() {
                 for (c, &v) in row.iter().enumerate() {
-                    push_symmetric(&mut triplets, 2 * self.slot[j] + r, 2 * self.slot[i] + c, v);
+                    push(
+                        &mut triplets,
+                        2 * self.slot[j] + r,
+                        2 * self.slot[i] + c,
+                        v,
+                        self.unsymmetric,
+                    );
                 }
             }
         }
@@ -499,13 +511,25 @@ impl<'a, K: Kernel> StaticProblem<'a, K> {
         let t0 = Instant::now();
         let symbolic = match (&self.symbolic, self.mode) {
             (Some(s), TangentMode::Split) => s.clone(),
-            _ => SymbolicLlt::try_new(matrix.symbolic(), faer::Side::Lower)
-                .map_err(|e| singular(&e))?,
+            _ if self.unsymmetric => {
+                Symbolic::Lu(SymbolicLu::try_new(matrix.symbolic()).map_err(|e| singular(&e))?)
+            }
+            _ => Symbolic::Llt(
+                SymbolicLlt::try_new(matrix.symbolic(), faer::Side::Lower)
+                    .map_err(|e| singular(&e))?,
+            ),
         };
         self.symbolic = Some(symbolic.clone());
-        let llt = Llt::try_new_with_symbolic(symbolic, matrix.as_ref(), faer::Side::Lower)
-            .map_err(|e| singular(&e))?;
-        self.tangent = Some(llt);
+        let factor = match symbolic {
+            Symbolic::Llt(s) => Factor::Llt(
+                Llt::try_new_with_symbolic(s, matrix.as_ref(), faer::Side::Lower)
+                    .map_err(|e| singular(&e))?,
+            ),
+            Symbolic::Lu(s) => Factor::Lu(Box::new(
+                Lu::try_new_with_symbolic(s, matrix.as_ref()).map_err(|e| singular(&e))?,
+            )),
+        };
+        self.tangent = Some(factor);
         self.cost.factorisations += 1;
         self.cost.factor_time += t0.elapsed().as_secs_f64();
         Ok(())
@@ -539,10 +563,10 @@ impl<'a, K: Kernel> StaticProblem<'a, K> {
             let mut f = self.forces();
             self.rotate_by_body(&mut f, -1.0);
             let mut rhs = Mat::<f64>::from_fn(f.len(), 1, |r, _| f[r]);
-            self.tangent
-                .as_ref()
-                .expect("assembled")
-                .solve_in_place(rhs.as_mut());
+            match self.tangent.as_ref().expect("assembled") {
+                Factor::Llt(f) => f.solve_in_place(rhs.as_mut()),
+                Factor::Lu(f) => f.solve_in_place(rhs.as_mut()),
+            }
             let mut dx: Vec<f64> = (0..f.len()).map(|r| rhs[(r, 0)]).collect();
             self.rotate_by_body(&mut dx, 1.0);
             let mut x = self.solver.particles().position.clone();
@@ -580,11 +604,37 @@ impl<'a, K: Kernel> StaticProblem<'a, K> {
     }
 }
 
-/// Adds entry (row, col) of a matrix K to the lower half of its symmetric part (K + K^T) / 2. The forces derive
-/// from a potential (strain, hourglass and penalty energy), so K is symmetric but for differencing and the
-/// kernel's and the contact's small asymmetries, and the symmetric tangent factors by Cholesky.
-fn push_symmetric(triplets: &mut Vec<Triplet<usize, usize, f64>>, row: usize, col: usize, v: f64) {
-    if v != 0.0 {
+/// A factored tangent.
+enum Factor {
+    /// Cholesky of the symmetric part.
+    Llt(Llt<usize, f64>),
+    /// LU of the whole tangent.
+    Lu(Box<Lu<usize, f64>>),
+}
+
+/// The symbolic part of a [`Factor`].
+#[derive(Clone)]
+enum Symbolic {
+    Llt(SymbolicLlt<usize>),
+    Lu(SymbolicLu<usize>),
+}
+
+/// Adds entry (row, col) of a matrix K: as it is where `whole`, else to the lower half of its symmetric part
+/// (K + K^T) / 2. The forces of a uniform model derive from a potential (strain, hourglass and penalty energy),
+/// so K is symmetric but for differencing and the kernel's and the contact's small asymmetries, and the
+/// symmetric tangent factors by Cholesky.
+fn push(
+    triplets: &mut Vec<Triplet<usize, usize, f64>>,
+    row: usize,
+    col: usize,
+    v: f64,
+    whole: bool,
+) {
+    if whole {
+        if v != 0.0 {
+            triplets.push(Triplet::new(row, col, v));
+        }
+    } else if v != 0.0 {
         let (hi, lo) = (row.max(col), row.min(col));
         let weight = if hi == lo { 1.0 } else { 0.5 };
         triplets.push(Triplet::new(hi, lo, weight * v));
