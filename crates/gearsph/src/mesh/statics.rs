@@ -15,7 +15,9 @@
 //!   differences of the contact forces alone ([`TotalLagrangianSolver::contact_accelerations_at`]), displacing
 //!   only those particles, at a small part of the cost of a full force evaluation.
 //!
-//! The symmetric part of the sum is factored by sparse Cholesky (faer) and reused (modified Newton) while the
+//! The symmetric part of the sum is factored by sparse Cholesky (faer; the whole sum by sparse LU for graded
+//! models, whose consistency correction leaves the tangent unsymmetric and its symmetric part indefinite) and
+//! reused (modified Newton) while the
 //! residual falls by 30% per iteration; when it does not, the contact block is rebuilt at the new configuration
 //! and the sum factored again, and after repeated stalls with a fresh contact block the body tangent is
 //! assembled again too. As the residual is always the full force, the equilibrium does not depend on the
