@@ -133,3 +133,63 @@ fn bad_mesh_flags_are_refused_naming_the_flag() {
     let (code, _, err) = run_bin(&["mesh"]);
     assert_eq!(code, 2, "{err}");
 }
+
+/// summary.json compares the analysis with the potential-energy model at its own positions: the model's
+/// stiffness at each roll angle of mesh.csv (recomputed here), their mean, and the ratios within 15%.
+#[test]
+fn summary_compares_with_the_potential_energy_model() {
+    let dir = common::temp_dir("mesh", "pe-summary");
+    let out = dir.to_str().unwrap();
+    let args = [
+        "mesh",
+        "gears-on-axes",
+        "--line-load",
+        "200N/mm",
+        "--positions",
+        "2",
+        "--set",
+        "discretization.spacing=0.5e-3",
+        "--out",
+        out,
+    ];
+    let (code, _, err) = run_bin(&args);
+    assert_eq!(code, 0, "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let csv = std::fs::read_to_string(dir.join("mesh.csv")).unwrap();
+    let rolls: Vec<f64> = csv
+        .lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .next()
+                .unwrap()
+                .parse::<f64>()
+                .unwrap()
+                .to_radians()
+        })
+        .collect();
+    let case = ci_case();
+    let pair = model::build::<2>(&case).unwrap().gear.unwrap().pair;
+    let bore = case.gear_pair.as_ref().unwrap().bore;
+    let inner = [
+        bore * pair.driver().reference_radius(),
+        bore * pair.driven().reference_radius(),
+    ];
+    let params = MeshStiffnessParams::new(206e9, 0.3, inner);
+    let pe = &summary["potential_energy"];
+    for (k, roll) in rolls.iter().enumerate() {
+        let expected = mesh_stiffness(&pair, *roll, &params).unwrap().k_mesh;
+        let written = pe["mesh_stiffness_n_per_m2"][k].as_f64().unwrap();
+        assert!(
+            (written / expected - 1.0).abs() < 1e-9,
+            "{written} {expected}"
+        );
+    }
+    for key in ["mean_over_model", "single_pair_over_model"] {
+        let ratio = pe[key].as_f64().unwrap();
+        println!("{key}: {ratio:.4}");
+        assert!((ratio - 1.0).abs() < 0.15, "{key} {ratio}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -103,6 +103,47 @@ fn iso_comparison(
     }))
 }
 
+/// The potential-energy model's mesh stiffness (`gear::mesh_stiffness`, the bores of the model) at every
+/// position of the analysis, and the comparison: means over the positions, and the single-pair stiffness at the
+/// position nearest the pitch point in single contact (as `summary.json`'s `single_pair_stiffness_n_per_m2`).
+fn potential_energy_comparison(
+    result: &crate::mesh::MeshResult,
+    bore: f64,
+    youngs_modulus: f64,
+    poisson_ratio: f64,
+) -> AppResult<serde_json::Value> {
+    use gear::mesh_stiffness::{mesh_stiffness, MeshStiffnessParams};
+    let pair = &result.gear.pair;
+    let inner = [
+        bore * pair.driver().reference_radius(),
+        bore * pair.driven().reference_radius(),
+    ];
+    let params = MeshStiffnessParams::new(youngs_modulus, poisson_ratio, inner);
+    let model: Vec<f64> = result
+        .points
+        .iter()
+        .map(|p| mesh_stiffness(pair, p.roll_angle, &params).map(|m| m.k_mesh))
+        .collect::<Result<_, _>>()
+        .map_err(|e| AppError::gear("gear_pair", e))?;
+    let mean = model.iter().sum::<f64>() / model.len() as f64;
+    let pitch_roll = pair.working_pressure_angle().tan();
+    let single = (0..model.len())
+        .filter(|&k| result.points[k].pairs_in_contact == 1)
+        .min_by(|&a, &b| {
+            let off = |k: usize| (result.points[k].roll_angle - pitch_roll).abs();
+            off(a).total_cmp(&off(b))
+        });
+    let sph_single = single.map(|k| result.points[k].mesh_stiffness);
+    let model_single = single.map(|k| model[k]);
+    Ok(serde_json::json!({
+        "mean_mesh_stiffness_n_per_m2": mean,
+        "single_pair_stiffness_n_per_m2": model_single,
+        "mesh_stiffness_n_per_m2": model,
+        "mean_over_model": result.mean_stiffness() / mean,
+        "single_pair_over_model": sph_single.zip(model_single).map(|(s, m)| s / m),
+    }))
+}
+
 fn progress(done: usize, total: usize) {
     let width = 30;
     let filled = width * done / total;
@@ -154,8 +195,15 @@ pub fn mesh_command(a: &MeshArgs) -> AppResult<()> {
         .and_then(|gp| case.material(&gp.material))
         .map(|m| m.elastic())
         .ok_or_else(|| AppError::bad_input("gear_pair.material: no such material"))?;
-    let iso = iso_comparison(&result, material.youngs_modulus, material.poisson_ratio)?;
-    let s = summary(&result, iso);
+    let mut extra = iso_comparison(&result, material.youngs_modulus, material.poisson_ratio)?;
+    let bore = case.gear_pair.as_ref().map_or(0.0, |gp| gp.bore);
+    extra["potential_energy"] = potential_energy_comparison(
+        &result,
+        bore,
+        material.youngs_modulus,
+        material.poisson_ratio,
+    )?;
+    let s = summary(&result, extra);
     let text = serde_json::to_string_pretty(&s).map_err(|e| AppError::bad_input(e.to_string()))?;
     write_atomic(&out.join("summary.json"), text.as_bytes())?;
     write_figures(&result, &out)?;
