@@ -170,7 +170,7 @@ fn bad_input_exits_with_code_2() {
 }
 
 /// `reproduce` (coarse and short through `--set`) runs both schemes at the three speeds and writes each run's
-/// outputs, each scheme's overlaid figures and one report with a section per scheme.
+/// outputs, each scheme's overlaid figures and one report with a section per scheme, and the impact on axes.
 #[test]
 fn reproduce_writes_both_schemes_and_one_report() {
     let out = temp_dir("run", "reproduce");
@@ -221,5 +221,11 @@ fn reproduce_writes_both_schemes_and_one_report() {
     assert!(report.contains("## The paper's scheme"), "{report}");
     assert!(report.contains("## The recommended scheme"), "{report}");
     assert_eq!(report.matches("Linearity of the peak von Mises").count(), 2);
+    // The impact on axes, with the recommended scheme: its section, its run and its figure.
+    assert!(report.contains("## Gears on their axes"), "{report}");
+    assert!(report.contains("| lumped model"), "{report}");
+    let axes = out.join("gears-on-axes");
+    assert!(axes.join("history.csv").is_file());
+    assert!(axes.join("figures/contact_force_on_axes.png").is_file());
     let _ = std::fs::remove_dir_all(&out);
 }
