@@ -2,7 +2,7 @@
 //! lattice), initial and boundary conditions, probes, and the solver settings. One validated conversion.
 
 use crate::case::{
-    Case, ContactModel, ContactPoint, Correction, DrivenFixed, Formulation, GearPairSpec, Inertia,
+    Case, ContactChoice, ContactPointChoice, Correction, DrivenFixed, FormulationChoice, GearPairSpec, Inertia,
     ProbeFollow, StressRate, TeethModelled,
 };
 use crate::{AppError, AppResult};
@@ -191,10 +191,10 @@ pub fn surface_contact_settings(case: &Case) -> SurfaceContactSettings {
 /// contact is the particle-pair penalty contact or the surface contact (a validated case with
 /// `formulation = "total_lagrangian"` has one of them).
 pub fn total_lagrangian_settings(case: &Case) -> Option<TlSettings> {
-    (case.solver.formulation == Formulation::TotalLagrangian).then(|| TlSettings {
+    (case.solver.formulation == FormulationChoice::TotalLagrangian).then(|| TlSettings {
         hourglass: case.solver.hourglass,
         contact: match case.solver.contact {
-            ContactModel::Surface => TlContact::Surface(surface_contact_settings(case)),
+            ContactChoice::Surface => TlContact::Surface(surface_contact_settings(case)),
             _ => TlContact::Penalty(penalty_settings(case)),
         },
     })
@@ -205,7 +205,7 @@ pub fn total_lagrangian_settings(case: &Case) -> Option<TlSettings> {
 /// [`total_lagrangian_settings`] and gets `penalty: None` here.
 pub fn solver_settings(case: &Case) -> AppResult<SolverSettings> {
     let s = &case.solver;
-    if s.formulation == Formulation::TotalLagrangian && s.contact == ContactModel::KernelRadius {
+    if s.formulation == FormulationChoice::TotalLagrangian && s.contact == ContactChoice::KernelRadius {
         return Err(AppError::bad_input(
             "solver.formulation = \"total_lagrangian\" with solver.contact = \"kernel_radius\": the \
              total-Lagrangian formulation's contact is \"penalty\"; set solver.contact = \"penalty\"",
@@ -231,8 +231,8 @@ pub fn solver_settings(case: &Case) -> AppResult<SolverSettings> {
             exponent: a.exponent,
         }),
         neighbour_skin: sph::solver::DEFAULT_NEIGHBOUR_SKIN,
-        penalty: (s.formulation == Formulation::UpdatedLagrangian
-            && s.contact == ContactModel::Penalty)
+        penalty: (s.formulation == FormulationChoice::UpdatedLagrangian
+            && s.contact == ContactChoice::Penalty)
             .then(|| penalty_settings(case)),
     })
 }
@@ -251,11 +251,11 @@ pub fn build<const D: usize>(case: &Case) -> AppResult<Model<D>> {
         let (mut driver, driven, gm) = gear_bodies::<D>(case, gp)?;
         let rb1 = gm.pair.driver().base_radius();
         let touch_at = match case.solver.contact {
-            ContactModel::KernelRadius => Some(Touch::KernelRadius),
-            ContactModel::Penalty => Some(Touch::Distance(case.solver.penalty.distance * dx)),
+            ContactChoice::KernelRadius => Some(Touch::KernelRadius),
+            ContactChoice::Penalty => Some(Touch::Distance(case.solver.penalty.distance * dx)),
             // The surfaces lie on the exact outlines, which the placement puts in touch (or `initial_gap` apart)
             // vertex to vertex at the contact point.
-            ContactModel::Surface => None,
+            ContactChoice::Surface => None,
         };
         if let Some(touch_at) = touch_at {
             let touch = touching_rotation(
@@ -335,8 +335,8 @@ pub fn gear_pair(gp: &GearPairSpec) -> AppResult<(gear::GearPair, gear::Placemen
     )
     .map_err(with_key("gear_pair"))?;
     let contact = match gp.contact {
-        ContactPoint::Pitch => gear::ContactPoint::Pitch,
-        ContactPoint::RollAngleDeg(deg) => gear::ContactPoint::RollAngle(deg.to_radians()),
+        ContactPointChoice::Pitch => gear::ContactPoint::Pitch,
+        ContactPointChoice::RollAngleDeg(deg) => gear::ContactPoint::RollAngle(deg.to_radians()),
     };
     let placement = pair
         .place(contact, gp.initial_gap)
@@ -778,7 +778,7 @@ fn touching_rotation<const D: usize>(
         penalty: None,
         ..settings.clone()
     };
-    let solver = sph::Solver::<sph::CubicSpline, D>::new(
+    let solver = sph::UpdatedLagrangianSolver::<sph::CubicSpline, D>::new(
         kernel_radius_settings,
         vec![driver.clone(), driven.clone()],
     )

@@ -2,7 +2,7 @@
 //! and writes checkpoints, the summary and the figures (docs/architecture.md, "Outputs").
 
 use crate::case::choices::CaseChoice;
-use crate::case::{Case, Dimension, Formulation, KernelChoice};
+use crate::case::{Case, Dimension, FormulationChoice, KernelChoice};
 use crate::checkpoint as ckpt;
 use crate::failure::{
     interpenetration, solver_failure, surface_interpenetration, Failure, INTERPENETRATION_SPACINGS,
@@ -20,7 +20,7 @@ use sph::diagnostics::{contact_width, min_interbody_distance};
 use sph::particles::Particles;
 use sph::total_lagrangian::checkpoint::TlCheckpoint;
 use sph::total_lagrangian::TotalLagrangianSolver;
-use sph::{CubicSpline, Kernel, Simulation, Solver, SphError, WendlandC2};
+use sph::{CubicSpline, Kernel, Simulation, UpdatedLagrangianSolver, SphError, WendlandC2};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -166,10 +166,10 @@ fn run_formulation<K: Kernel, const D: usize>(
     checkpoint: Option<&[u8]>,
 ) -> AppResult<RunResult> {
     match case.solver.formulation {
-        Formulation::UpdatedLagrangian => {
-            run_model::<Solver<K, D>, D>(case, opts, control, checkpoint)
+        FormulationChoice::UpdatedLagrangian => {
+            run_model::<UpdatedLagrangianSolver<K, D>, D>(case, opts, control, checkpoint)
         }
-        Formulation::TotalLagrangian => {
+        FormulationChoice::TotalLagrangian => {
             run_model::<TotalLagrangianSolver<K, D>, D>(case, opts, control, checkpoint)
         }
     }
@@ -189,19 +189,19 @@ pub fn describe_case(case: &Case) -> AppResult<String> {
 
 fn describe_formulation<K: Kernel, const D: usize>(case: &Case) -> AppResult<String> {
     match case.solver.formulation {
-        Formulation::UpdatedLagrangian => describe::<Solver<K, D>, D>(case),
-        Formulation::TotalLagrangian => describe::<TotalLagrangianSolver<K, D>, D>(case),
+        FormulationChoice::UpdatedLagrangian => describe::<UpdatedLagrangianSolver<K, D>, D>(case),
+        FormulationChoice::TotalLagrangian => describe::<TotalLagrangianSolver<K, D>, D>(case),
     }
 }
 
 /// What the run loop needs of a solver besides [`Simulation`]: building it from a model, its complete state
 /// (checkpoints, resume, recomputing the last good state after a failure) and the particles, for injected
-/// faults. Implemented by the updated-Lagrangian [`Solver`] and the [`TotalLagrangianSolver`].
+/// faults. Implemented by the updated-Lagrangian [`UpdatedLagrangianSolver`] and the [`TotalLagrangianSolver`].
 pub trait RunSolver<const D: usize>: Simulation<D> + Sized {
     /// The solver's complete state at a step boundary.
     type State: Clone;
     /// The formulation (`solver.formulation`).
-    const FORMULATION: Formulation;
+    const FORMULATION: FormulationChoice;
     /// The solver for `model`.
     fn build(model: &Model<D>) -> Result<Self, SphError>;
     /// The state at the current step boundary.
@@ -218,11 +218,11 @@ pub trait RunSolver<const D: usize>: Simulation<D> + Sized {
     fn particles_mut(&mut self) -> &mut Particles<D>;
 }
 
-impl<K: Kernel, const D: usize> RunSolver<D> for Solver<K, D> {
+impl<K: Kernel, const D: usize> RunSolver<D> for UpdatedLagrangianSolver<K, D> {
     type State = SolverCheckpoint<D>;
-    const FORMULATION: Formulation = Formulation::UpdatedLagrangian;
+    const FORMULATION: FormulationChoice = FormulationChoice::UpdatedLagrangian;
     fn build(model: &Model<D>) -> Result<Self, SphError> {
-        Solver::new(model.settings.clone(), model.bodies.clone())
+        UpdatedLagrangianSolver::new(model.settings.clone(), model.bodies.clone())
     }
     fn save(&self) -> Self::State {
         self.checkpoint()
@@ -240,13 +240,13 @@ impl<K: Kernel, const D: usize> RunSolver<D> for Solver<K, D> {
         SolverCheckpoint::from_bytes(bytes)
     }
     fn particles_mut(&mut self) -> &mut Particles<D> {
-        Solver::particles_mut(self)
+        UpdatedLagrangianSolver::particles_mut(self)
     }
 }
 
 impl<K: Kernel, const D: usize> RunSolver<D> for TotalLagrangianSolver<K, D> {
     type State = TlCheckpoint<D>;
-    const FORMULATION: Formulation = Formulation::TotalLagrangian;
+    const FORMULATION: FormulationChoice = FormulationChoice::TotalLagrangian;
     fn build(model: &Model<D>) -> Result<Self, SphError> {
         TotalLagrangianSolver::new(
             model.settings.clone(),

@@ -2,7 +2,7 @@
 //! malformed cases (each must name the offending key or value).
 
 use gearsph::case::{
-    embedded, load_case, BodySpec, Case, ContactPoint, Correction, Dimension, DrivenFixed,
+    embedded, load_case, BodySpec, Case, ContactPointChoice, Correction, Dimension, DrivenFixed,
     KernelChoice, Material, Plane, Shape, StressRate, TeethModelled,
 };
 use proptest::prelude::*;
@@ -104,7 +104,7 @@ fn defaults_reproduce_the_paper() {
         (g.backlash, g.initial_gap, g.rim, g.hold_depth),
         (0.0, 0.0, 1.0, 3.0)
     );
-    assert_eq!(g.contact, ContactPoint::Pitch);
+    assert_eq!(g.contact, ContactPointChoice::Pitch);
     assert_eq!(g.teeth, TeethModelled::Count(1));
     assert_eq!(g.material, "steel");
     assert_eq!(
@@ -305,7 +305,7 @@ position = [0.55, 0.55, 0.01]
     assert_eq!(c.materials[0].density, 7850.0);
     assert_eq!(
         c.gear_pair.as_ref().unwrap().contact,
-        ContactPoint::RollAngleDeg(-3.5)
+        ContactPointChoice::RollAngleDeg(-3.5)
     );
     assert_eq!(c.gear_pair.as_ref().unwrap().teeth, TeethModelled::All);
     assert!(matches!(

@@ -8,7 +8,7 @@ use common::temp_dir;
 use gearsph::case::Case;
 use gearsph::run::{run_case, RunOptions, RunResult};
 use sph::diagnostics::min_interbody_distance;
-use sph::{CubicSpline, Simulation, Solver};
+use sph::{CubicSpline, Simulation, UpdatedLagrangianSolver};
 
 const COARSE: &str = "discretization.spacing=0.4e-3";
 
@@ -126,7 +126,7 @@ fn contact_starts_when_the_gap_closes() {
     .unwrap();
     let model = gearsph::model::build::<2>(&case).unwrap();
     let mut s =
-        Solver::<CubicSpline, 2>::new(model.settings.clone(), model.bodies.clone()).unwrap();
+        UpdatedLagrangianSolver::<CubicSpline, 2>::new(model.settings.clone(), model.bodies.clone()).unwrap();
     let mut onset = None;
     let mut dt = 0.0;
     while s.time() < case.solver.end_time {
@@ -168,7 +168,7 @@ fn gears_never_interpenetrate() {
     let model = gearsph::model::build::<2>(&case).unwrap();
     let dx = case.discretization.spacing;
     let mut s =
-        Solver::<CubicSpline, 2>::new(model.settings.clone(), model.bodies.clone()).unwrap();
+        UpdatedLagrangianSolver::<CubicSpline, 2>::new(model.settings.clone(), model.bodies.clone()).unwrap();
     let mut closest = f64::INFINITY;
     while s.time() < case.solver.end_time {
         Simulation::step(&mut s).unwrap();

@@ -3,8 +3,8 @@
 //!
 //! Saved: the core's state ([`CoreCheckpoint`]: every particle field, time, step, hubs, and to be checked the
 //! settings, time-step floor and contact step), and the updated-Lagrangian formulation's: the neighbour list's
-//! build positions and radius, the rates of the last evaluation and the count of list builds. [`Solver::new`]
-//! makes the rest again from the same settings and bodies; [`Solver::restore`] refuses a checkpoint whose
+//! build positions and radius, the rates of the last evaluation and the count of list builds. [`UpdatedLagrangianSolver::new`]
+//! makes the rest again from the same settings and bodies; [`UpdatedLagrangianSolver::restore`] refuses a checkpoint whose
 //! settings, bodies or particle order differ. The rebuilt neighbour list is the one the saved run was using.
 //!
 //! File layout, shared by every checkpoint of the workspace ([`encode`], [`Opened`]): the magic (8 bytes) and
@@ -23,7 +23,7 @@ use crate::math::{Matrix, Real, Vector};
 use crate::motion::{Hub, HubState};
 use crate::neighbours::NeighbourList;
 use crate::particles::Particles;
-use crate::solver::{Solver, SolverSettings};
+use crate::solver::{UpdatedLagrangianSolver, SolverSettings};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
@@ -244,7 +244,7 @@ impl<const D: usize> Core<D> {
     }
 }
 
-/// The complete state of a [`Solver`] at a step boundary (see the module documentation for what is in it).
+/// The complete state of a [`UpdatedLagrangianSolver`] at a step boundary (see the module documentation for what is in it).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SolverCheckpoint<const D: usize> {
     /// Name of the kernel ([`Kernel::NAME`]); saved in the header.
@@ -266,7 +266,7 @@ pub struct SolverCheckpoint<const D: usize> {
     pub rebuilds: u64,
 }
 
-impl<K: Kernel, const D: usize> Solver<K, D> {
+impl<K: Kernel, const D: usize> UpdatedLagrangianSolver<K, D> {
     /// The complete state at the current step boundary.
     pub fn checkpoint(&self) -> SolverCheckpoint<D> {
         let ul = &self.formulation;
@@ -282,7 +282,7 @@ impl<K: Kernel, const D: usize> Solver<K, D> {
         }
     }
 
-    /// Puts the solver into the state of `ck`. The solver must have been made by [`Solver::new`] with the
+    /// Puts the solver into the state of `ck`. The solver must have been made by [`UpdatedLagrangianSolver::new`] with the
     /// settings and bodies of the run that wrote the checkpoint: the kernel, settings, time-step floor, particle
     /// count, bodies, fixed flags, masses and particle order must agree, or nothing is changed.
     pub fn restore(&mut self, ck: SolverCheckpoint<D>) -> Result<(), CheckpointError> {

@@ -144,7 +144,7 @@ pub fn linear_strain_energies<const D: usize>(core: &Core<D>) -> Vec<Real> {
     out
 }
 
-/// An SPH solver: the shared core and one formulation. [`crate::Solver`] and
+/// An SPH solver: the shared core and one formulation. [`crate::UpdatedLagrangianSolver`] and
 /// [`crate::total_lagrangian::TotalLagrangianSolver`] are its two instances.
 pub struct SphSolver<F, const D: usize> {
     pub(crate) core: Core<D>,

@@ -1,5 +1,5 @@
 //! The updated-Lagrangian formulation (the paper's scheme, eq. 9): [`UpdatedLagrangian`] and its solver
-//! [`Solver`], an instance of the core's [`SphSolver`].
+//! [`UpdatedLagrangianSolver`], an instance of the core's [`SphSolver`].
 //!
 //! One step of the core's kick-drift-kick leapfrog ([`crate::core`]) with this formulation's evaluation:
 //! 1. `v += dt/2 a`; `x += dt v` (with v at the half step),
@@ -31,7 +31,7 @@ use rayon::prelude::*;
 use std::marker::PhantomData;
 
 /// The updated-Lagrangian SPH solver for dimension `D` and kernel `K`.
-pub type Solver<K, const D: usize> = SphSolver<UpdatedLagrangian<K, D>, D>;
+pub type UpdatedLagrangianSolver<K, const D: usize> = SphSolver<UpdatedLagrangian<K, D>, D>;
 
 /// The state of the updated-Lagrangian formulation besides the core's: the neighbour list and the rates of the
 /// last evaluation. Crate-visible for the checkpoint (crate::checkpoint).
@@ -51,7 +51,7 @@ pub struct UpdatedLagrangian<K, const D: usize> {
     kernel: PhantomData<K>,
 }
 
-impl<K: Kernel, const D: usize> Solver<K, D> {
+impl<K: Kernel, const D: usize> UpdatedLagrangianSolver<K, D> {
     /// Sets up a solver; particles are reordered by cell for memory locality (see
     /// [`crate::particles::Particles::original_index`]).
     pub fn new(settings: SolverSettings, bodies: Vec<BodySetup<D>>) -> Result<Self, SphError> {

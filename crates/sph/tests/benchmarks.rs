@@ -7,11 +7,11 @@ use sph::diagnostics::body_stats;
 use sph::neighbours::NeighbourList;
 use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver, DEFAULT_HOURGLASS};
 use sph::{
-    BodySetup, CubicSpline, ElasticMaterial, Kernel, Simulation, Solver, SolverSettings, Vector,
+    BodySetup, CubicSpline, ElasticMaterial, Kernel, Simulation, UpdatedLagrangianSolver, SolverSettings, Vector,
 };
 
 type Tl = TotalLagrangianSolver<CubicSpline, 2>;
-type Ul = Solver<CubicSpline, 2>;
+type Ul = UpdatedLagrangianSolver<CubicSpline, 2>;
 
 // ---------------------------------------------------------------------------------------------------------
 // Oscillating plate (Gray, Monaghan & Swift 2001, sec. 6.1)

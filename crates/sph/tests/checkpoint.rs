@@ -8,13 +8,13 @@ use sph::checkpoint::{CheckpointError, SolverCheckpoint};
 use sph::particles::Particles;
 use sph::total_lagrangian::checkpoint::TlCheckpoint;
 use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
-use sph::{CubicSpline, Solver, SolverSettings, Vector};
+use sph::{CubicSpline, UpdatedLagrangianSolver, SolverSettings, Vector};
 
-type Ul = Solver<CubicSpline, 2>;
+type Ul = UpdatedLagrangianSolver<CubicSpline, 2>;
 type Tl = TotalLagrangianSolver<CubicSpline, 2>;
 
 fn solver() -> Ul {
-    Solver::new(SolverSettings::paper(DRIFT_DX), drifting_blocks()).unwrap()
+    UpdatedLagrangianSolver::new(SolverSettings::paper(DRIFT_DX), drifting_blocks()).unwrap()
 }
 
 fn tl_solver_with(tl: TlSettings) -> Tl {

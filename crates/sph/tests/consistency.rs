@@ -4,7 +4,7 @@ mod common;
 
 use common::block;
 use sph::interpolate::interpolate;
-use sph::{CubicSpline, Matrix, Solver, SolverSettings, Vector};
+use sph::{CubicSpline, Matrix, UpdatedLagrangianSolver, SolverSettings, Vector};
 
 const DX: f64 = 1e-3;
 
@@ -14,7 +14,7 @@ fn linear_field(a: &Matrix<2>, b: &Vector<2>, x: &Vector<2>) -> Vector<2> {
 
 #[test]
 fn lattice_sum_of_kernel_is_one_inside() {
-    let solver = Solver::<CubicSpline, 2>::new(
+    let solver = UpdatedLagrangianSolver::<CubicSpline, 2>::new(
         SolverSettings::paper(DX),
         vec![block("b", [0.0, 0.0], 20, 20, DX, [0.0; 2])],
     )
@@ -47,7 +47,7 @@ fn gradient_errors(correction: bool) -> (f64, f64) {
         .collect();
     let mut settings = SolverSettings::paper(DX);
     settings.correction = correction;
-    let solver = Solver::<CubicSpline, 2>::new(settings, vec![body]).unwrap();
+    let solver = UpdatedLagrangianSolver::<CubicSpline, 2>::new(settings, vec![body]).unwrap();
     let p = solver.particles();
     let mut interior = 0.0f64;
     let mut surface = 0.0f64;
@@ -84,7 +84,7 @@ fn rotated_stress_error(jaumann: bool) -> f64 {
     let mut settings = SolverSettings::paper(DX);
     settings.jaumann = jaumann;
     let body = block("b", [-10.5 * DX, -5.5 * DX], 21, 11, DX, [0.0; 2]);
-    let mut solver = Solver::<CubicSpline, 2>::new(settings, vec![body]).unwrap();
+    let mut solver = UpdatedLagrangianSolver::<CubicSpline, 2>::new(settings, vec![body]).unwrap();
     let sigma0 = Matrix::<2>::new(100e6, 30e6, 30e6, -50e6);
     for s in solver.particles_mut().stress.iter_mut() {
         *s = sigma0;

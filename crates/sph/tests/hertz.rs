@@ -11,7 +11,7 @@
 mod common;
 
 use common::cylinder_cap;
-use sph::{CubicSpline, ElasticMaterial, Solver, SolverSettings};
+use sph::{CubicSpline, ElasticMaterial, UpdatedLagrangianSolver, SolverSettings};
 
 const RHO_1: f64 = 14.365e-3;
 const RHO_2: f64 = 28.730e-3;
@@ -24,7 +24,7 @@ fn study(dx: f64) -> (f64, usize, f64) {
     let m = ElasticMaterial::STEEL;
     let e_star = m.youngs_modulus / (2.0 * (1.0 - m.poisson_ratio * m.poisson_ratio));
     let r = 1.0 / (1.0 / RHO_1 + 1.0 / RHO_2);
-    let mut solver = Solver::<CubicSpline, 2>::new(
+    let mut solver = UpdatedLagrangianSolver::<CubicSpline, 2>::new(
         SolverSettings::paper(dx),
         vec![
             cylinder_cap("pinion", RHO_1, -1.0, dx, IMPACT_SPEED, HALF_WIDTH, DEPTH),

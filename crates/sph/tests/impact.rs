@@ -6,7 +6,7 @@ mod common;
 use common::{block, with_threads};
 use sph::diagnostics::body_stats;
 use sph::interpolate::interpolate;
-use sph::{CubicSpline, ElasticMaterial, Solver, SolverSettings, StressState, Vector};
+use sph::{CubicSpline, ElasticMaterial, UpdatedLagrangianSolver, SolverSettings, StressState, Vector};
 
 const DX: f64 = 0.125e-3;
 
@@ -16,8 +16,8 @@ fn equal_blocks(
     nx: usize,
     ny: usize,
     v_rel: f64,
-) -> Solver<CubicSpline, 2> {
-    Solver::new(settings, common::equal_blocks(nx, ny, DX, v_rel)).unwrap()
+) -> UpdatedLagrangianSolver<CubicSpline, 2> {
+    UpdatedLagrangianSolver::new(settings, common::equal_blocks(nx, ny, DX, v_rel)).unwrap()
 }
 
 struct ImpactRecord {
@@ -197,7 +197,7 @@ fn wave_front_travels_at_the_p_wave_speed() {
         beta: 0.0,
         epsilon: 0.01,
     });
-    let mut solver = Solver::<CubicSpline, 2>::new(settings, vec![body]).unwrap();
+    let mut solver = UpdatedLagrangianSolver::<CubicSpline, 2>::new(settings, vec![body]).unwrap();
     let c = ElasticMaterial::STEEL.p_wave_speed(StressState::PlaneStrain);
     let plateau = 7870.0 * c * v.abs();
     let stations = [5e-3, 15e-3];

@@ -2,7 +2,7 @@
 //! the resolved case and the outputs all use.
 
 use super::{
-    ContactModel, Correction, DrivenFixed, Formulation, KernelChoice, Plane, ProbeFollow, Scheme,
+    ContactChoice, Correction, DrivenFixed, FormulationChoice, KernelChoice, Plane, ProbeFollow, Scheme,
     StressRate,
 };
 
@@ -30,7 +30,7 @@ pub trait CaseChoice: Copy + PartialEq + 'static {
 }
 
 // The two that the outputs name, also as inherent methods (no trait import needed).
-impl ContactModel {
+impl ContactChoice {
     /// The name in case files.
     pub fn name(self) -> &'static str {
         CaseChoice::name(self)
@@ -63,18 +63,18 @@ impl CaseChoice for Scheme {
     ];
 }
 
-impl CaseChoice for Formulation {
+impl CaseChoice for FormulationChoice {
     const CHOICES: &'static [(&'static str, Self)] = &[
-        ("updated_lagrangian", Formulation::UpdatedLagrangian),
-        ("total_lagrangian", Formulation::TotalLagrangian),
+        ("updated_lagrangian", FormulationChoice::UpdatedLagrangian),
+        ("total_lagrangian", FormulationChoice::TotalLagrangian),
     ];
 }
 
-impl CaseChoice for ContactModel {
+impl CaseChoice for ContactChoice {
     const CHOICES: &'static [(&'static str, Self)] = &[
-        ("kernel_radius", ContactModel::KernelRadius),
-        ("penalty", ContactModel::Penalty),
-        ("surface", ContactModel::Surface),
+        ("kernel_radius", ContactChoice::KernelRadius),
+        ("penalty", ContactChoice::Penalty),
+        ("surface", ContactChoice::Surface),
     ];
 }
 
@@ -121,14 +121,14 @@ mod tests {
         names_are_distinct_and_round_trip::<Plane>();
         names_are_distinct_and_round_trip::<KernelChoice>();
         names_are_distinct_and_round_trip::<Scheme>();
-        names_are_distinct_and_round_trip::<Formulation>();
-        names_are_distinct_and_round_trip::<ContactModel>();
+        names_are_distinct_and_round_trip::<FormulationChoice>();
+        names_are_distinct_and_round_trip::<ContactChoice>();
         names_are_distinct_and_round_trip::<Correction>();
         names_are_distinct_and_round_trip::<StressRate>();
         names_are_distinct_and_round_trip::<DrivenFixed>();
         names_are_distinct_and_round_trip::<ProbeFollow>();
         assert_eq!(
-            ContactModel::allowed(),
+            ContactChoice::allowed(),
             "\"kernel_radius\" | \"penalty\" | \"surface\""
         );
     }

@@ -54,7 +54,7 @@ pub struct Case {
     /// Particle spacing and kernel (`[discretization]`).
     pub discretization: Discretization,
     /// Time span and the numerical scheme (`[solver]`).
-    pub solver: SolverSettings,
+    pub solver: SolverSection,
     /// Output directory and intervals (`[output]`).
     pub output: OutputSettings,
     /// Materials (`[[material]]`); [`STEEL`] is always the first, redefined if the case defines it.
@@ -157,7 +157,7 @@ impl Discretization {
 
 /// The form of the governing equations.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Formulation {
+pub enum FormulationChoice {
     /// Updated-Lagrangian SPH, Imin & Geni (2014) eq. (9) (`"updated_lagrangian"`, default).
     UpdatedLagrangian,
     /// Total-Lagrangian SPH on the reference configuration (`"total_lagrangian"`).
@@ -166,7 +166,7 @@ pub enum Formulation {
 
 /// How bodies interact.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ContactModel {
+pub enum ContactChoice {
     /// Per-body-pair kernel radius, Imin & Geni (2014) eq. (13) (`"kernel_radius"`, the paper's scheme).
     KernelRadius,
     /// Penalty forces between particles of different bodies (`"penalty"`).
@@ -190,9 +190,9 @@ pub enum Scheme {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SchemeChoices {
     /// `solver.formulation`.
-    pub formulation: Formulation,
+    pub formulation: FormulationChoice,
     /// `solver.contact`.
-    pub contact: ContactModel,
+    pub contact: ContactChoice,
     /// `gear_pair.surface_layers`.
     pub surface_layers: u32,
 }
@@ -206,18 +206,18 @@ impl Scheme {
     pub fn choices(self, dimension: Dimension) -> SchemeChoices {
         match (self, dimension) {
             (Scheme::Paper, _) => SchemeChoices {
-                formulation: Formulation::UpdatedLagrangian,
-                contact: ContactModel::KernelRadius,
+                formulation: FormulationChoice::UpdatedLagrangian,
+                contact: ContactChoice::KernelRadius,
                 surface_layers: 0,
             },
             (Scheme::Recommended, Dimension::Two) => SchemeChoices {
-                formulation: Formulation::TotalLagrangian,
-                contact: ContactModel::Surface,
+                formulation: FormulationChoice::TotalLagrangian,
+                contact: ContactChoice::Surface,
                 surface_layers: RECOMMENDED_SURFACE_LAYERS,
             },
             (Scheme::Recommended, Dimension::Three) => SchemeChoices {
-                formulation: Formulation::TotalLagrangian,
-                contact: ContactModel::Penalty,
+                formulation: FormulationChoice::TotalLagrangian,
+                contact: ContactChoice::Penalty,
                 surface_layers: 0,
             },
         }
@@ -244,7 +244,7 @@ pub enum StressRate {
 
 /// Monaghan artificial viscosity, Imin & Geni (2014) eq. (10) with the quadratic term beta mu^2.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ArtificialViscosity {
+pub struct ViscosityParams {
     /// `alpha`: linear coefficient, >= 0. Default 1.0.
     pub alpha: f64,
     /// `beta`: quadratic coefficient, >= 0. Default 1.0.
@@ -255,7 +255,7 @@ pub struct ArtificialViscosity {
 
 /// Monaghan (2000) artificial stress against the tensile instability.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ArtificialStress {
+pub struct ArtificialStressParams {
     /// `epsilon`: strength, > 0. Default 0.3.
     pub epsilon: f64,
     /// `exponent`: n in f_ij^n, > 0. Default 4.
@@ -263,7 +263,7 @@ pub struct ArtificialStress {
 }
 
 /// The artificial stress of `solver.artificial_stress = true`: the solver's default (Monaghan 2000).
-pub const DEFAULT_ARTIFICIAL_STRESS: ArtificialStress = ArtificialStress {
+pub const DEFAULT_ARTIFICIAL_STRESS: ArtificialStressParams = ArtificialStressParams {
     epsilon: SolverArtificialStress::MONAGHAN.epsilon,
     exponent: SolverArtificialStress::MONAGHAN.exponent,
 };
@@ -272,7 +272,7 @@ pub const DEFAULT_ARTIFICIAL_STRESS: ArtificialStress = ArtificialStress {
 /// formulation): a spring and dashpot on every pair of particles of different bodies closer than
 /// `distance * dx` (docs/total-lagrangian.md, "Penalty contact").
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PenaltyContact {
+pub struct PenaltyParams {
     /// `stiffness_scale`: pair stiffness in units of `(lambda + 2 mu) dx^(D-2)`, > 0. Default 1.0 (as stiff as
     /// the bulk across one particle layer).
     pub stiffness_scale: f64,
@@ -285,7 +285,7 @@ pub struct PenaltyContact {
 
 /// `[solver]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SolverSettings {
+pub struct SolverSection {
     /// `end_time`: simulated time, s, > 0. Default 20e-6.
     pub end_time: f64,
     /// `cfl`: Courant number of the time step, in (0, 1]. Default 0.3.
@@ -293,9 +293,9 @@ pub struct SolverSettings {
     /// `scheme`. Default `"recommended"`.
     pub scheme: Scheme,
     /// `formulation`. Default: the scheme's (`"total_lagrangian"`; the paper's `"updated_lagrangian"`).
-    pub formulation: Formulation,
+    pub formulation: FormulationChoice,
     /// `contact`. Default: the scheme's (`"surface"` in 2D, `"penalty"` in 3D; the paper's `"kernel_radius"`).
-    pub contact: ContactModel,
+    pub contact: ContactChoice,
     /// `friction`: Coulomb friction coefficient of the surface contact, >= 0. Default 0.
     pub friction: f64,
     /// `correction`. Default `"cspm"`.
@@ -303,16 +303,16 @@ pub struct SolverSettings {
     /// `stress_rate`. Default `"jaumann"`.
     pub stress_rate: StressRate,
     /// `artificial_viscosity`: an inline table, keys default individually. Default {1.0, 1.0, 0.01}.
-    pub artificial_viscosity: ArtificialViscosity,
+    pub artificial_viscosity: ViscosityParams,
     /// `artificial_stress`: an inline table, `true` for the defaults, or `false` to disable (`None`).
     /// Default {epsilon 0.3, exponent 4}.
-    pub artificial_stress: Option<ArtificialStress>,
+    pub artificial_stress: Option<ArtificialStressParams>,
     /// `hourglass`: hourglass-control coefficient of the total-Lagrangian formulation (Ganzenmueller's
     /// deviation, with a potential; docs/total-lagrangian.md), >= 0 (0: off); ignored by the updated-Lagrangian
     /// one. Default 1.0.
     pub hourglass: f64,
     /// `penalty`: an inline table, keys default individually. Default {1.0, 1.0, 1.0}.
-    pub penalty: PenaltyContact,
+    pub penalty: PenaltyParams,
 }
 
 /// `[output]`.
@@ -366,7 +366,7 @@ impl Material {
 
 /// Where the flanks first touch.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum ContactPoint {
+pub enum ContactPointChoice {
     /// At the pitch point (`"pitch"`, default).
     Pitch,
     /// At this roll angle of the pinion (driver), degrees (a number).
@@ -470,7 +470,7 @@ pub struct GearPairSpec {
     /// `backlash`: circumferential backlash at the working pitch circle, m, >= 0. Default 0.
     pub backlash: f64,
     /// `contact`: `"pitch"` or the pinion's roll angle in degrees. Default `"pitch"`.
-    pub contact: ContactPoint,
+    pub contact: ContactPointChoice,
     /// `initial_gap`: gap along the line of action before first contact, m, >= 0. Default 0.
     pub initial_gap: f64,
     /// `teeth`: teeth modelled per gear, a count or `"all"`. Default 1.
@@ -505,7 +505,7 @@ impl GearPairSpec {
             dedendum: 1.25,
             root_radius: 0.38,
             backlash: 0.0,
-            contact: ContactPoint::Pitch,
+            contact: ContactPointChoice::Pitch,
             initial_gap: 0.0,
             teeth: TeethModelled::Count(1),
             rim: 1.0,
@@ -719,23 +719,23 @@ impl Case {
                 surface_spacing: None,
                 grading: 1.2,
             },
-            solver: SolverSettings {
+            solver: SolverSection {
                 end_time: 20e-6,
                 cfl: 0.3,
                 scheme: Scheme::Recommended,
-                formulation: Formulation::TotalLagrangian,
-                contact: ContactModel::Surface,
+                formulation: FormulationChoice::TotalLagrangian,
+                contact: ContactChoice::Surface,
                 friction: 0.0,
                 correction: Correction::Cspm,
                 stress_rate: StressRate::Jaumann,
-                artificial_viscosity: ArtificialViscosity {
+                artificial_viscosity: ViscosityParams {
                     alpha: SolverViscosity::DEFAULT.alpha,
                     beta: SolverViscosity::DEFAULT.beta,
                     epsilon: SolverViscosity::DEFAULT.epsilon,
                 },
                 artificial_stress: Some(DEFAULT_ARTIFICIAL_STRESS),
                 hourglass: sph::total_lagrangian::DEFAULT_HOURGLASS,
-                penalty: PenaltyContact {
+                penalty: PenaltyParams {
                     stiffness_scale: 1.0,
                     damping: 1.0,
                     distance: 1.0,

@@ -17,7 +17,7 @@ use toml::Value;
 
 /// One segment of a key path: a key and an optional element selector.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Segment {
+pub struct KeySegment {
     /// The key.
     pub key: String,
     /// The element of the array under `key`, if selected.
@@ -34,7 +34,7 @@ pub enum Selector {
 }
 
 /// Splits `KEY=VALUE` and parses both.
-pub fn parse(spec: &str) -> Result<(Vec<Segment>, Value), Problem> {
+pub fn parse(spec: &str) -> Result<(Vec<KeySegment>, Value), Problem> {
     let Some((path, value)) = spec.split_once('=') else {
         return Err(Problem::new(
             spec.trim(),
@@ -47,7 +47,7 @@ pub fn parse(spec: &str) -> Result<(Vec<Segment>, Value), Problem> {
 }
 
 /// Parses a dotted key path with optional `[N]` / `[NAME]` selectors.
-pub fn parse_path(path: &str) -> Result<Vec<Segment>, String> {
+pub fn parse_path(path: &str) -> Result<Vec<KeySegment>, String> {
     let mut segments = Vec::new();
     let mut rest = path;
     loop {
@@ -83,7 +83,7 @@ pub fn parse_path(path: &str) -> Result<Vec<Segment>, String> {
             });
             rest = &after[close + 1..];
         }
-        segments.push(Segment {
+        segments.push(KeySegment {
             key: key.to_string(),
             select,
         });

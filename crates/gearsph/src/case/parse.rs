@@ -178,9 +178,9 @@ fn discretization(p: &mut Vec<Problem>, t: &mut TableReader, d: &Discretization)
 fn solver(
     p: &mut Vec<Problem>,
     t: &mut TableReader,
-    d: &SolverSettings,
+    d: &SolverSection,
     dimension: Dimension,
-) -> SolverSettings {
+) -> SolverSection {
     let end_time = t.number_or(p, "end_time", d.end_time);
     let cfl = t.number_or(p, "cfl", d.cfl);
     let scheme = t.choice(p, "scheme", Scheme::CHOICES, d.scheme);
@@ -188,10 +188,10 @@ fn solver(
     let formulation = t.choice(
         p,
         "formulation",
-        Formulation::CHOICES,
+        FormulationChoice::CHOICES,
         by_scheme.formulation,
     );
-    let contact = t.choice(p, "contact", ContactModel::CHOICES, by_scheme.contact);
+    let contact = t.choice(p, "contact", ContactChoice::CHOICES, by_scheme.contact);
     let friction = t.number_or(p, "friction", d.friction);
     let correction = t.choice(p, "correction", Correction::CHOICES, d.correction);
     let stress_rate = t.choice(p, "stress_rate", StressRate::CHOICES, d.stress_rate);
@@ -199,7 +199,7 @@ fn solver(
     let av = d.artificial_viscosity;
     let artificial_viscosity = match t.table(p, "artificial_viscosity") {
         Ok(Some(mut a)) => {
-            let v = ArtificialViscosity {
+            let v = ViscosityParams {
                 alpha: a.number_or(p, "alpha", av.alpha),
                 beta: a.number_or(p, "beta", av.beta),
                 epsilon: a.number_or(p, "epsilon", av.epsilon),
@@ -216,7 +216,7 @@ fn solver(
         Some(Value::Boolean(false)) => None,
         Some(Value::Table(_)) => {
             let mut a = t.table_or_empty(p, "artificial_stress");
-            let s = ArtificialStress {
+            let s = ArtificialStressParams {
                 epsilon: a.number_or(p, "epsilon", default_as.epsilon),
                 exponent: a.number_or(p, "exponent", default_as.exponent),
             };
@@ -238,7 +238,7 @@ fn solver(
     let pc = d.penalty;
     let penalty = match t.table(p, "penalty") {
         Ok(Some(mut a)) => {
-            let v = PenaltyContact {
+            let v = PenaltyParams {
                 stiffness_scale: a.number_or(p, "stiffness_scale", pc.stiffness_scale),
                 damping: a.number_or(p, "damping", pc.damping),
                 distance: a.number_or(p, "distance", pc.distance),
@@ -249,7 +249,7 @@ fn solver(
         _ => pc,
     };
 
-    SolverSettings {
+    SolverSection {
         end_time,
         cfl,
         scheme,
@@ -381,9 +381,9 @@ fn gear_pair(p: &mut Vec<Problem>, t: &mut TableReader, layers_default: u32) -> 
     };
     let contact = match t.value("contact") {
         None => d.contact,
-        Some(Value::String(s)) if s == "pitch" => ContactPoint::Pitch,
+        Some(Value::String(s)) if s == "pitch" => ContactPointChoice::Pitch,
         Some(v @ (Value::Integer(_) | Value::Float(_))) => match reader::number_value(v) {
-            Ok(x) => ContactPoint::RollAngleDeg(x),
+            Ok(x) => ContactPointChoice::RollAngleDeg(x),
             Err(m) => {
                 p.push(Problem::with_value(t.key("contact"), quote(v), m));
                 d.contact

@@ -130,12 +130,12 @@ pub(super) fn write(case: &Case, header_comment: &str) -> String {
     o.key(
         "formulation",
         string(s.formulation.name()),
-        &Formulation::allowed(),
+        &FormulationChoice::allowed(),
     );
     o.key(
         "contact",
         string(s.contact.name()),
-        &ContactModel::allowed(),
+        &ContactChoice::allowed(),
     );
     o.key(
         "friction",
@@ -251,8 +251,8 @@ fn gear_pair(o: &mut Out, g: &GearPairSpec) {
         "m, at the working pitch circle",
     );
     let contact = match g.contact {
-        ContactPoint::Pitch => string("pitch"),
-        ContactPoint::RollAngleDeg(a) => number(a),
+        ContactPointChoice::Pitch => string("pitch"),
+        ContactPointChoice::RollAngleDeg(a) => number(a),
     };
     o.key(
         "contact",

@@ -130,7 +130,7 @@ fn graded_surfaces(c: &mut Checker, case: &Case) {
     if case.domain.dimension == Dimension::Three {
         refuse("graded particles are implemented for 2D gear models");
     }
-    if s.formulation != Formulation::TotalLagrangian || s.contact != ContactModel::Surface {
+    if s.formulation != FormulationChoice::TotalLagrangian || s.contact != ContactChoice::Surface {
         refuse(
             "graded particles need solver.formulation = \"total_lagrangian\" (a smoothing length per particle) \
              and solver.contact = \"surface\" (solver.scheme = \"recommended\")",
@@ -218,15 +218,15 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
         s.friction,
         "Coulomb coefficient of the surface contact (solver.contact = \"surface\")",
     );
-    if s.friction > 0.0 && s.contact != ContactModel::Surface {
+    if s.friction > 0.0 && s.contact != ContactChoice::Surface {
         c.problems.push(Problem::with_value(
             "solver.friction",
             fmt(s.friction),
             "friction is a property of the surface contact; set solver.contact = \"surface\" or friction = 0",
         ));
     }
-    if s.contact == ContactModel::Surface {
-        if s.formulation != Formulation::TotalLagrangian {
+    if s.contact == ContactChoice::Surface {
+        if s.formulation != FormulationChoice::TotalLagrangian {
             c.problems.push(Problem::with_value(
                 "solver.contact",
                 "\"surface\"",
@@ -255,7 +255,7 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
         }
     }
     graded_surfaces(&mut c, case);
-    if s.formulation == Formulation::TotalLagrangian && s.contact == ContactModel::KernelRadius {
+    if s.formulation == FormulationChoice::TotalLagrangian && s.contact == ContactChoice::KernelRadius {
         c.problems.push(Problem::with_value(
             "solver.contact",
             "\"kernel_radius\"",
@@ -327,7 +327,7 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
 
     if let Some(g) = &case.gear_pair {
         gear_pair(&mut c, g);
-        if g.has_axes() && s.formulation != Formulation::TotalLagrangian {
+        if g.has_axes() && s.formulation != FormulationChoice::TotalLagrangian {
             let (key, value) = match g.driven_axis() {
                 Some(_) => ("gear_pair.driven.fixed", "\"axis\"".to_string()),
                 None => ("gear_pair.driver", "torque or inertia given".to_string()),
@@ -591,14 +591,14 @@ pub(super) fn warnings(case: &Case) -> Vec<String> {
                 .to_string(),
         );
     }
-    if s.artificial_stress.is_none() && s.formulation == Formulation::UpdatedLagrangian {
+    if s.artificial_stress.is_none() && s.formulation == FormulationChoice::UpdatedLagrangian {
         w.push(
             "solver.artificial_stress = false: updated-Lagrangian SPH may show the tensile instability (particle \
              clumping) in tension"
                 .to_string(),
         );
     }
-    if s.correction == Correction::None && s.contact == ContactModel::KernelRadius {
+    if s.correction == Correction::None && s.contact == ContactChoice::KernelRadius {
         w.push(
             "solver.correction = \"none\" with kernel-radius contact: truncated supports at surfaces and contacts \
              are not compensated"

@@ -11,7 +11,7 @@ use crate::run::{run_case, RunOptions};
 use crate::{AppError, AppResult};
 use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
 use sph::{
-    BodySetup, CubicSpline, ElasticMaterial, Simulation, Solver, SolverSettings, StressState,
+    BodySetup, CubicSpline, ElasticMaterial, Simulation, UpdatedLagrangianSolver, SolverSettings, StressState,
     Vector,
 };
 use std::time::Instant;
@@ -110,7 +110,7 @@ fn measure<const D: usize>(
     match formulation {
         BenchFormulation::UpdatedLagrangian => time_steps(
             label,
-            Solver::<CubicSpline, D>::new(settings, bodies).map_err(setup)?,
+            UpdatedLagrangianSolver::<CubicSpline, D>::new(settings, bodies).map_err(setup)?,
             steps,
         ),
         BenchFormulation::TotalLagrangian => time_steps(

@@ -27,8 +27,8 @@ pub struct ReproduceArgs {
     pub three_d: bool,
     /// Which scheme to run: the paper's (updated-Lagrangian, kernel-radius contact, square lattice), the
     /// recommended one (total-Lagrangian, surface contact, surface-fitted particles; docs/validation.md), or both.
-    #[arg(long, value_enum, default_value_t = Scheme::Both)]
-    pub scheme: Scheme,
+    #[arg(long, value_enum, default_value_t = SchemeSelection::Both)]
+    pub scheme: SchemeSelection,
     /// Override a key of every run's case (dotted path = TOML value); repeatable.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
@@ -42,7 +42,7 @@ pub struct ReproduceArgs {
 
 /// The schemes `reproduce` can run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Scheme {
+pub enum SchemeSelection {
     /// The paper's: updated-Lagrangian SPH with the kernel-radius contact (eq. 13).
     Paper,
     /// Total-Lagrangian SPH, surface contact, surface-fitted gear particles (docs/validation.md).
@@ -84,12 +84,12 @@ const RECOMMENDED: SchemeRuns = SchemeRuns {
 /// The surface spacings of the convergence table of `reproduce --fine`, m, coarsest first.
 pub const CONVERGENCE_SURFACE_SPACINGS: [f64; 3] = [80e-6, 40e-6, 20e-6];
 
-impl Scheme {
+impl SchemeSelection {
     fn runs(self) -> Vec<SchemeRuns> {
         match self {
-            Scheme::Paper => vec![PAPER],
-            Scheme::Recommended => vec![RECOMMENDED],
-            Scheme::Both => vec![PAPER, RECOMMENDED],
+            SchemeSelection::Paper => vec![PAPER],
+            SchemeSelection::Recommended => vec![RECOMMENDED],
+            SchemeSelection::Both => vec![PAPER, RECOMMENDED],
         }
     }
 }
@@ -166,7 +166,7 @@ pub fn reproduce_command(a: &ReproduceArgs) -> AppResult<()> {
             report.push_str(&axes_section(a, &a.out.join("gears-on-axes"), sector)?);
         }
     }
-    if a.scheme == Scheme::Both {
+    if a.scheme == SchemeSelection::Both {
         report.push_str(SCHEMES_NOTE);
     }
     crate::output::write_atomic(&a.out.join("report.md"), report.as_bytes())?;

@@ -8,7 +8,7 @@
 
 use super::reproduce::ReproduceArgs;
 use super::run_cmd::{command_line, embedded_case, print_result_line};
-use crate::case::{Case, ContactPoint};
+use crate::case::{Case, ContactPointChoice};
 use crate::figures::{plot_lines, LinePlot, Series};
 use crate::run::{run_case, RunOptions, RunResult};
 use crate::{model, AppError, AppResult};
@@ -58,8 +58,8 @@ fn lumped_impact(case: &Case) -> AppResult<LumpedImpact> {
         .as_ref()
         .expect("a gear model has a gear pair");
     let roll = match spec.contact {
-        ContactPoint::Pitch => g.pair.working_pressure_angle().tan(),
-        ContactPoint::RollAngleDeg(deg) => deg.to_radians(),
+        ContactPointChoice::Pitch => g.pair.working_pressure_angle().tan(),
+        ContactPointChoice::RollAngleDeg(deg) => deg.to_radians(),
     };
     let material = case
         .material(&spec.material)

@@ -14,7 +14,7 @@ pub mod outputs;
 pub mod statics;
 
 use crate::case::{
-    AxisSpec, Case, ContactPoint, Dimension, DrivenFixed, Formulation, TeethModelled,
+    AxisSpec, Case, ContactPointChoice, Dimension, DrivenFixed, FormulationChoice, TeethModelled,
 };
 use crate::gear_stress::{fillet_storage, root_stress};
 use crate::model::{self, GearModel};
@@ -121,7 +121,7 @@ impl MeshResult {
 fn position_case(case: &Case, roll: f64) -> Case {
     let mut c = case.clone();
     let gp = c.gear_pair.as_mut().expect("checked by the caller");
-    gp.contact = ContactPoint::RollAngleDeg(roll.to_degrees());
+    gp.contact = ContactPointChoice::RollAngleDeg(roll.to_degrees());
     gp.initial_gap = 0.0;
     gp.driver.speed_rpm = 0.0;
     gp.driver.axis = Some(gp.driver.axis.unwrap_or(AxisSpec::DEFAULT));
@@ -147,7 +147,7 @@ fn check_case(case: &Case) -> AppResult<()> {
             "domain.dimension = 3: gearsph mesh is implemented for 2D models (the surface contact is 2D)",
         ));
     }
-    if case.solver.formulation != Formulation::TotalLagrangian {
+    if case.solver.formulation != FormulationChoice::TotalLagrangian {
         return Err(AppError::bad_input(
             "solver.formulation = \"updated_lagrangian\": gearsph mesh needs the total-Lagrangian formulation \
              (solver.scheme = \"recommended\")",

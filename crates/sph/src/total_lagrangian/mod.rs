@@ -56,7 +56,7 @@ pub use settings::{TlContact, TlSettings, DEFAULT_HOURGLASS};
 /// Of [`SolverSettings`] it uses the spacing, smoothing ratio, Courant number, stress state, artificial
 /// viscosity and neighbour skin (of the contact search); `correction` is always on (the reference gradient is
 /// corrected), and the Jaumann rate, artificial stress and kernel-radius contact belong to the
-/// updated-Lagrangian [`crate::Solver`] only.
+/// updated-Lagrangian [`crate::UpdatedLagrangianSolver`] only.
 pub type TotalLagrangianSolver<K, const D: usize> = SphSolver<TotalLagrangian<K, D>, D>;
 
 /// The state of the total-Lagrangian formulation besides the core's: the reference configuration and its
@@ -97,7 +97,7 @@ pub struct TotalLagrangian<K, const D: usize> {
 }
 
 impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
-    /// Sets up a solver from the same settings and bodies as [`crate::Solver::new`] (the shared set-up validates
+    /// Sets up a solver from the same settings and bodies as [`crate::UpdatedLagrangianSolver::new`] (the shared set-up validates
     /// them, builds the bodies and orders the particles by cell), plus the TL settings. The initial positions are
     /// the reference configuration.
     pub fn new(
