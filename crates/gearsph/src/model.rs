@@ -1,8 +1,9 @@
 //! Building a model from a case: bodies as particles (gear pair from the geometry crate, simple shapes on a
 //! lattice), initial and boundary conditions, probes, and the solver settings. One validated conversion.
 
+use crate::case::scheme::GearTouch;
 use crate::case::{
-    Case, ContactChoice, ContactPointChoice, Correction, DrivenFixed, FormulationChoice, GearPairSpec, Inertia,
+    Case, ContactPointChoice, Correction, DrivenFixed, FormulationChoice, GearPairSpec, Inertia,
     ProbeFollow, StressRate, TeethModelled,
 };
 use crate::{AppError, AppResult};
@@ -11,8 +12,8 @@ use sph::equations::penalty::PenaltySettings;
 use sph::equations::surface_contact::{SurfaceChain, SurfaceContactSettings};
 use sph::equations::viscosity::ArtificialViscosity;
 use sph::motion::HubSetup;
-use sph::total_lagrangian::{TlContact, TlSettings};
-use sph::{BodySetup, ElasticMaterial, SolverSettings, Vector};
+use sph::total_lagrangian::TlSettings;
+use sph::{BodySetup, Contact, ElasticMaterial, SolverSettings, Vector};
 
 /// The gear pair of a model: geometry, placement and the driven flank line for the tooth-profile stress.
 #[derive(Debug, Clone)]
@@ -163,7 +164,8 @@ fn material(case: &Case, name: &str, key: &str) -> AppResult<ElasticMaterial> {
     Ok(m.elastic())
 }
 
-/// The penalty contact of a case (`solver.penalty`); the modulus is filled in by the solvers from the bodies.
+/// The penalty contact of a case (`solver.penalty`); the modulus 0 stands for the bodies' largest, which the
+/// contact takes at set-up.
 pub fn penalty_settings(case: &Case) -> PenaltySettings {
     let pc = &case.solver.penalty;
     PenaltySettings {
@@ -175,7 +177,8 @@ pub fn penalty_settings(case: &Case) -> PenaltySettings {
 }
 
 /// The surface contact of a case (`solver.contact = "surface"`): stiffness scale and damping of
-/// `solver.penalty`, `solver.friction`; the modulus and density are filled in by the solver from the bodies.
+/// `solver.penalty`, `solver.friction`; the modulus and density 0 stand for the bodies' largest, which the
+/// contact takes at set-up.
 pub fn surface_contact_settings(case: &Case) -> SurfaceContactSettings {
     let pc = &case.solver.penalty;
     SurfaceContactSettings {
@@ -187,30 +190,21 @@ pub fn surface_contact_settings(case: &Case) -> SurfaceContactSettings {
     }
 }
 
-/// The total-Lagrangian settings of a case, `None` for the updated-Lagrangian formulation. The TL solver's
-/// contact is the particle-pair penalty contact or the surface contact (a validated case with
-/// `formulation = "total_lagrangian"` has one of them).
+/// The total-Lagrangian settings of a case, `None` for the updated-Lagrangian formulation.
 pub fn total_lagrangian_settings(case: &Case) -> Option<TlSettings> {
     (case.solver.formulation == FormulationChoice::TotalLagrangian).then(|| TlSettings {
         hourglass: case.solver.hourglass,
-        contact: match case.solver.contact {
-            ContactChoice::Surface => TlContact::Surface(surface_contact_settings(case)),
-            _ => TlContact::Penalty(penalty_settings(case)),
-        },
     })
 }
 
-/// Converts the case's numerical options into solver settings. `penalty` is set for the updated-Lagrangian
-/// formulation with `contact = "penalty"`; the total-Lagrangian solver takes its contact from
-/// [`total_lagrangian_settings`] and gets `penalty: None` here.
+/// The contact between bodies of a case (`solver.contact`), as the scheme table builds it.
+pub fn contact(case: &Case) -> Contact {
+    case.solver.contact.contact(case)
+}
+
+/// Converts the case's numerical options into solver settings, the contact between bodies among them.
 pub fn solver_settings(case: &Case) -> AppResult<SolverSettings> {
     let s = &case.solver;
-    if s.formulation == FormulationChoice::TotalLagrangian && s.contact == ContactChoice::KernelRadius {
-        return Err(AppError::bad_input(
-            "solver.formulation = \"total_lagrangian\" with solver.contact = \"kernel_radius\": the \
-             total-Lagrangian formulation's contact is \"penalty\"; set solver.contact = \"penalty\"",
-        ));
-    }
     let d = &case.discretization;
     let av = s.artificial_viscosity;
     Ok(SolverSettings {
@@ -231,9 +225,7 @@ pub fn solver_settings(case: &Case) -> AppResult<SolverSettings> {
             exponent: a.exponent,
         }),
         neighbour_skin: sph::solver::DEFAULT_NEIGHBOUR_SKIN,
-        penalty: (s.formulation == FormulationChoice::UpdatedLagrangian
-            && s.contact == ContactChoice::Penalty)
-            .then(|| penalty_settings(case)),
+        contact: contact(case),
     })
 }
 
@@ -250,12 +242,12 @@ pub fn build<const D: usize>(case: &Case) -> AppResult<Model<D>> {
     if let Some(gp) = &case.gear_pair {
         let (mut driver, driven, gm) = gear_bodies::<D>(case, gp)?;
         let rb1 = gm.pair.driver().base_radius();
-        let touch_at = match case.solver.contact {
-            ContactChoice::KernelRadius => Some(Touch::KernelRadius),
-            ContactChoice::Penalty => Some(Touch::Distance(case.solver.penalty.distance * dx)),
+        let touch_at = match case.solver.contact.row().touch {
+            GearTouch::KernelRadius => Some(Touch::KernelRadius),
+            GearTouch::PenaltyDistance => Some(Touch::Distance(case.solver.penalty.distance * dx)),
             // The surfaces lie on the exact outlines, which the placement puts in touch (or `initial_gap` apart)
             // vertex to vertex at the contact point.
-            ContactChoice::Surface => None,
+            GearTouch::ExactOutlines => None,
         };
         if let Some(touch_at) = touch_at {
             let touch = touching_rotation(
@@ -773,9 +765,9 @@ fn touching_rotation<const D: usize>(
     centre: [f64; 2],
     base_radius: f64,
 ) -> AppResult<f64> {
-    use sph::equations::pair::surface_gap;
+    use sph::equations::kernel_radius::surface_gap;
     let kernel_radius_settings = SolverSettings {
-        penalty: None,
+        contact: Contact::kernel_radius(),
         ..settings.clone()
     };
     let solver = sph::UpdatedLagrangianSolver::<sph::CubicSpline, D>::new(

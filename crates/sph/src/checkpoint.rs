@@ -15,21 +15,24 @@
 //! dimension or kernel is reported as such and not as damage; the checksum is checked before the body is decoded.
 //! Tests: `tests/checkpoint.rs`.
 
+use crate::contact::ContactInput;
 use crate::core::Core;
 use crate::equations::kinematics::Kinematics;
 use crate::equations::momentum::Acceleration;
+use crate::equations::FieldsView;
 use crate::kernel::Kernel;
 use crate::math::{Matrix, Real, Vector};
 use crate::motion::{Hub, HubState};
 use crate::neighbours::NeighbourList;
 use crate::particles::Particles;
-use crate::solver::{UpdatedLagrangianSolver, SolverSettings};
+use crate::solver::{SolverSettings, UpdatedLagrangianSolver};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 /// Version of the format written by [`SolverCheckpoint::to_bytes`]; other versions are refused. Version 2 was
-/// the hand-written byte format before the serde encoding; version 3 had no shared core state.
-pub const FORMAT_VERSION: u32 = 4;
+/// the hand-written byte format before the serde encoding; version 3 had no shared core state; version 4 had no
+/// contact model in the core's state.
+pub const FORMAT_VERSION: u32 = 5;
 
 /// First bytes of a solver checkpoint.
 const MAGIC: &[u8; 8] = b"SPHSTATE";
@@ -166,8 +169,12 @@ pub(crate) fn decode_solver<B: DeserializeOwned, const D: usize>(
 /// The state of the solver core ([`Core`]) in a checkpoint, shared by every formulation's.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CoreCheckpoint<const D: usize> {
-    /// The settings the solver ran with (checked on restore).
+    /// The settings the solver ran with (checked on restore; the contact apart, below).
     pub settings: SolverSettings,
+    /// The contact's settings in full ([`crate::contact::Contact::description`]; checked on restore).
+    pub contact: String,
+    /// The contact model's evolving state ([`crate::contact::ContactModel::saved_state`]).
+    pub contact_state: Vec<u8>,
     /// Every particle field.
     pub particles: Particles<D>,
     /// Simulated time, s.
@@ -194,6 +201,8 @@ impl<const D: usize> Core<D> {
     pub(crate) fn checkpoint(&self) -> CoreCheckpoint<D> {
         CoreCheckpoint {
             settings: self.settings.clone(),
+            contact: self.settings.contact.description(),
+            contact_state: self.contact.saved_state(),
             particles: self.particles.clone(),
             time: self.time,
             step: self.step,
@@ -208,10 +217,21 @@ impl<const D: usize> Core<D> {
     /// changing nothing.
     pub(crate) fn check_restore(&self, ck: &CoreCheckpoint<D>) -> Result<(), CheckpointError> {
         let mismatch = |what: String| Err(CheckpointError::Mismatch(what));
-        if ck.settings != self.settings {
+        let saved = SolverSettings {
+            contact: self.settings.contact.clone(),
+            ..ck.settings.clone()
+        };
+        if saved != self.settings {
             return mismatch(format!(
                 "settings {:?}, the solver's are {:?}",
                 ck.settings, self.settings
+            ));
+        }
+        let own_contact = self.settings.contact.description();
+        if ck.contact != own_contact {
+            return mismatch(format!(
+                "contact {}, the solver's is {own_contact}",
+                ck.contact
             ));
         }
         let steps = (
@@ -314,6 +334,16 @@ impl<K: Kernel, const D: usize> UpdatedLagrangianSolver<K, D> {
                 ul.neighbours.radius()
             ));
         }
+        let input = ContactInput {
+            fields: FieldsView::of(&ck.core.particles),
+            candidates: &ul.neighbours,
+            reference: &[],
+            deformation: &[],
+        };
+        self.core
+            .contact
+            .restore_state(&ck.core.contact_state, &input)
+            .map_err(CheckpointError::Mismatch)?;
         ul.neighbours = NeighbourList::build(&ck.list_positions, ck.neighbour_radius);
         ul.list_positions = ck.list_positions;
         ul.kin = ck.kinematics;

@@ -15,16 +15,22 @@
 //! of the equations, at one evaluation per step. The step size is the CFL and acceleration criteria of
 //! [`TimeStepControl`], capped by the contact's stable step.
 
+use crate::contact::{
+    build_contact, ContactBody, ContactContext, ContactInput, ContactModel, NoContact,
+    ReferenceGeometry,
+};
 use crate::equations::constitutive::invariants;
 use crate::equations::pair::KernelRadii;
+use crate::equations::surface_contact::SurfaceChain;
 use crate::equations::FieldsView;
 use crate::error::{FailureSite, SphError};
 use crate::integrator;
 use crate::kernel::Kernel;
-use crate::math::{Real, Vector};
+use crate::math::{Matrix, Real, Vector};
 use crate::motion::{Hub, Motion};
+use crate::neighbours::NeighbourList;
 use crate::particles::Particles;
-use crate::setup::{BodyInfo, SolverSettings};
+use crate::setup::{BodyInfo, Setup, SolverSettings};
 use crate::simulation::Simulation;
 use crate::timestep::TimeStepControl;
 use rayon::prelude::*;
@@ -38,6 +44,9 @@ pub struct Core<const D: usize> {
     pub(crate) sound_speed: Vec<Real>,
     pub(crate) particles: Particles<D>,
     pub(crate) clock: TimeStepControl,
+    /// The contact between bodies ([`crate::contact`]), built from the settings' [`crate::contact::Contact`];
+    /// no contact for a model of one body.
+    pub(crate) contact: Box<dyn ContactModel<D>>,
     /// The stable step of the contact between bodies (infinite without one), s; set once.
     pub(crate) contact_dt: Real,
     /// The rigid hubs on their axes ([`crate::motion`]); held particles are the particles' `fixed` flags.
@@ -47,19 +56,81 @@ pub struct Core<const D: usize> {
 }
 
 impl<const D: usize> Core<D> {
+    /// The core of a set-up: its contact model built from the settings' contact, with the bodies' contact
+    /// surfaces (`surfaces[b]`, indices into body b's particles, of `body_sizes[b]`) and, for the
+    /// total-Lagrangian formulation, its reference configuration; and the rigid hubs.
+    pub(crate) fn new(
+        setup: Setup<D>,
+        surfaces: &[Vec<SurfaceChain<D>>],
+        body_sizes: &[usize],
+        reference: Option<ReferenceGeometry<'_, D>>,
+        hubs: Vec<Hub<D>>,
+    ) -> Result<Self, SphError> {
+        let contact: Box<dyn ContactModel<D>> = match setup.bodies.len() > 1 {
+            true => {
+                let bodies: Vec<ContactBody<'_>> = setup
+                    .bodies
+                    .iter()
+                    .map(|b| ContactBody {
+                        name: &b.name,
+                        modulus: b.material.density * b.sound_speed * b.sound_speed,
+                        density: b.material.density,
+                    })
+                    .collect();
+                let ctx = ContactContext {
+                    spacing: setup.settings.spacing,
+                    radii: setup.radii,
+                    bodies: &bodies,
+                    particles: &setup.particles,
+                    surfaces,
+                    body_sizes,
+                    reference,
+                };
+                build_contact(setup.settings.contact.spec(), &ctx)?
+            }
+            false => Box::new(NoContact),
+        };
+        let contact_dt = match setup.bodies.len() > 1 {
+            true => contact.stable_time_step(&setup.particles.mass, setup.settings.cfl),
+            false => Real::INFINITY,
+        };
+        Ok(Core {
+            settings: setup.settings,
+            radii: setup.radii,
+            bodies: setup.bodies,
+            sound_speed: setup.sound_speed,
+            particles: setup.particles,
+            clock: setup.clock,
+            contact,
+            contact_dt,
+            hubs,
+            time: 0.0,
+            step: 0,
+        })
+    }
+
     /// The particle fields the equations read.
     pub(crate) fn fields(&self) -> FieldsView<'_, D> {
-        let p = &self.particles;
-        FieldsView {
-            position: &p.position,
-            velocity: &p.velocity,
-            mass: &p.mass,
-            density: &p.density,
-            stress: &p.stress,
-            body: &p.body,
-            depth: &p.depth,
-            normal: &p.normal,
-        }
+        FieldsView::of(&self.particles)
+    }
+
+    /// The contact accelerations of every particle at the current configuration into `out`, by the contact
+    /// model; `candidates`, `reference` and `deformation` as the model's [`ContactInput`] takes them.
+    pub(crate) fn contact_accelerations(
+        &mut self,
+        candidates: &NeighbourList,
+        reference: &[Vector<D>],
+        deformation: &[Matrix<D>],
+        dt: Real,
+        out: &mut [Vector<D>],
+    ) {
+        let input = ContactInput {
+            fields: FieldsView::of(&self.particles),
+            candidates,
+            reference,
+            deformation,
+        };
+        self.contact.accelerations(&input, dt, out);
     }
 
     /// Where and when particle `i` failed.
@@ -90,8 +161,10 @@ impl<const D: usize> Core<D> {
     }
 }
 
-/// How the accelerations follow from the configuration: the equations of one SPH formulation, with the contact
-/// between bodies that it takes. The core ([`SphSolver`]) owns the shared state and integrates.
+/// How the accelerations follow from the configuration: the equations of one SPH formulation. The core
+/// ([`SphSolver`]) owns the shared state and the contact model, and integrates; a formulation asks the core's
+/// contact model for the contact accelerations of each evaluation ([`Core::contact_accelerations`]) and for
+/// the pairs across bodies it may admit into its own sums ([`ContactModel::pair_filter`]).
 pub trait Formulation<const D: usize>: Sized + Sync {
     /// The smoothing kernel.
     type Kernel: Kernel;
@@ -121,14 +194,6 @@ pub trait Formulation<const D: usize>: Sized + Sync {
     /// Energy held by the formulation's stabilisation, J (J/m in 2D); 0 without one.
     fn stabilisation_energy(&self, _core: &Core<D>) -> Real {
         0.0
-    }
-    /// Which particles felt a force from another body in the last evaluation.
-    fn in_contact(&self, core: &Core<D>) -> Vec<bool>;
-    /// Largest normal contact pressure of the last evaluation, Pa.
-    fn max_contact_pressure(&self, core: &Core<D>) -> Real;
-    /// With a surface contact, the deepest penetration (m) and the particle carrying it.
-    fn surface_penetration(&self) -> Option<(Real, usize)> {
-        None
     }
 }
 
@@ -289,9 +354,30 @@ impl<F: Formulation<D>, const D: usize> SphSolver<F, D> {
         f
     }
 
+    /// The contact acceleration of every particle from the last evaluation, m/s^2.
+    fn contact_accelerations(&self) -> Vec<Vector<D>> {
+        let n = self.core.particles.len();
+        (0..n)
+            .map(|i| self.formulation.contact_acceleration(i))
+            .collect()
+    }
+
     /// Largest normal contact pressure of the last evaluation, Pa (see [`Simulation::max_contact_pressure`]).
     pub fn max_contact_pressure(&self) -> Real {
-        self.formulation.max_contact_pressure(&self.core)
+        let contact = self.contact_accelerations();
+        self.core
+            .contact
+            .max_pressure(&self.core.particles.mass, &contact)
+    }
+
+    /// Which particles felt a force from another body in the last evaluation.
+    pub fn in_contact(&self) -> Vec<bool> {
+        self.core.contact.in_contact(&self.contact_accelerations())
+    }
+
+    /// The contact model between bodies.
+    pub fn contact_model(&self) -> &dyn ContactModel<D> {
+        self.core.contact.as_ref()
     }
 
     /// The rigid hubs on their axes.
@@ -352,7 +438,7 @@ impl<F: Formulation<D>, const D: usize> Simulation<D> for SphSolver<F, D> {
         SphSolver::nominal_dt(self)
     }
     fn in_contact(&self) -> Vec<bool> {
-        self.formulation.in_contact(&self.core)
+        SphSolver::in_contact(self)
     }
     fn strain_energies(&self) -> Vec<Real> {
         self.formulation.strain_energies(&self.core)
@@ -364,7 +450,7 @@ impl<F: Formulation<D>, const D: usize> Simulation<D> for SphSolver<F, D> {
         SphSolver::max_contact_pressure(self)
     }
     fn surface_penetration(&self) -> Option<(Real, usize)> {
-        self.formulation.surface_penetration()
+        self.core.contact.surface_penetration()
     }
     fn hubs(&self) -> &[Hub<D>] {
         SphSolver::hubs(self)

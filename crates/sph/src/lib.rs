@@ -1,10 +1,16 @@
-//! An SPH solver for linear elastic solids, generic over dimension (2, 3): the updated-Lagrangian scheme of
-//! Imin & Geni (2014) with its printing errors corrected, corrective SPH, the Jaumann stress rate, Monaghan
-//! artificial viscosity and artificial stress, and contact between bodies through per-body-pair kernel radii.
+//! An SPH solver for linear elastic solids, generic over dimension (2, 3), that knows nothing of gears.
 //!
-//! It knows nothing of gears. Set up bodies with [`solver::BodySetup`], create a [`solver::Solver`], call
-//! [`solver::Solver::step`], read the fields with [`solver::Solver::particles`] and the helpers in
-//! [`diagnostics`] and [`interpolate`].
+//! One solver core ([`core`]: the shared state, the kick-drift-kick leapfrog) with three plug-in points:
+//! - the formulation ([`Formulation`]): the updated-Lagrangian scheme of Imin & Geni (2014) with its printing
+//!   errors corrected ([`solver`]: corrective SPH, the Jaumann stress rate, Monaghan artificial viscosity and
+//!   artificial stress), or total-Lagrangian SPH ([`total_lagrangian`]);
+//! - the contact between bodies ([`contact`]): the paper's per-body-pair kernel radii (eq. 13, a filter of the
+//!   pairs across bodies), particle-pair penalty springs, surface-to-surface penalty contact, or none;
+//! - rigid motions ([`motion`]): hubs on fixed axes.
+//!
+//! Set up bodies with [`BodySetup`] and the settings with [`SolverSettings`] (its `contact` a [`Contact`]),
+//! create an [`UpdatedLagrangianSolver`] or a [`total_lagrangian::TotalLagrangianSolver`], call `step`, read
+//! the fields with `particles` and the helpers in [`diagnostics`] and [`interpolate`].
 #![warn(missing_docs)]
 
 pub mod checkpoint;
@@ -27,10 +33,11 @@ pub mod solver;
 pub mod timestep;
 pub mod total_lagrangian;
 
+pub use contact::Contact;
 pub use core::{Formulation, SphSolver};
 pub use error::SphError;
 pub use kernel::{CubicSpline, Kernel, WendlandC2};
 pub use material::{ElasticMaterial, StressState};
 pub use math::{Matrix, Real, Vector};
 pub use simulation::Simulation;
-pub use solver::{BodySetup, UpdatedLagrangianSolver, SolverSettings};
+pub use solver::{BodySetup, SolverSettings, UpdatedLagrangianSolver};

@@ -2,10 +2,10 @@
 //! particle's volume, cell order for memory locality), the kernel radii and the clock; and the surface layer of
 //! the initial configuration (flags, depths, outward normals).
 
+use crate::contact::Contact;
 use crate::equations::artificial_stress::ArtificialStress;
 use crate::equations::constitutive::HookeConstants;
 use crate::equations::pair::KernelRadii;
-use crate::equations::penalty::PenaltySettings;
 use crate::equations::viscosity::ArtificialViscosity;
 use crate::error::SphError;
 use crate::kernel::Kernel;
@@ -45,9 +45,10 @@ pub struct SolverSettings {
     pub artificial_stress: Option<ArtificialStress>,
     /// Verlet skin of the neighbour list in units of dx: the list is rebuilt after a particle moved half of it.
     pub neighbour_skin: Real,
-    /// Contact between bodies: `None` is the paper's kernel-radius contact (eq. 13); `Some` replaces it by the
-    /// penalty contact of [`crate::equations::penalty`].
-    pub penalty: Option<PenaltySettings>,
+    /// Contact between bodies ([`crate::contact`]); default the paper's kernel-radius contact (eq. 13). A
+    /// checkpoint records it by its description ([`Contact::description`]), not in the settings' encoding.
+    #[serde(skip)]
+    pub contact: Contact,
 }
 
 impl SolverSettings {
@@ -65,7 +66,7 @@ impl SolverSettings {
             viscosity: Some(ArtificialViscosity::DEFAULT),
             artificial_stress: Some(ArtificialStress::MONAGHAN),
             neighbour_skin: DEFAULT_NEIGHBOUR_SKIN,
-            penalty: None,
+            contact: Contact::kernel_radius(),
         }
     }
 
@@ -160,9 +161,9 @@ fn check_hub<const D: usize>(
 
 /// What [`set_up`] makes of the settings and bodies.
 pub(crate) struct Setup<const D: usize> {
-    /// The settings, the penalty contact's modulus filled in from the bodies.
+    /// The settings.
     pub settings: SolverSettings,
-    /// Kernel radii (the kernel-radius contact off when the penalty contact is on).
+    /// Kernel radii.
     pub radii: KernelRadii,
     /// The bodies.
     pub bodies: Vec<BodyInfo>,
@@ -252,19 +253,7 @@ pub(crate) fn set_up<K: Kernel, const D: usize>(
             particles.push(body.positions[k], v, mass, m.density, b as u16, fixed);
         }
     }
-    let mut settings = settings;
-    settings.penalty = settings.penalty.map(|pc| {
-        pc.with_modulus_of(
-            infos
-                .iter()
-                .map(|b| b.material.density * b.sound_speed * b.sound_speed),
-        )
-    });
-    let mut radii = settings.radii();
-    if settings.penalty.is_some() {
-        // The penalty contact replaces the kernel-radius interaction between bodies.
-        radii.contact_cutoff = Real::NEG_INFINITY;
-    }
+    let radii = settings.radii();
     let given_surface: Vec<Option<bool>> = bodies
         .iter()
         .flat_map(|b| (0..b.positions.len()).map(move |k| b.surface.get(k).copied()))

@@ -9,7 +9,6 @@
 //!
 //! Fixed particles keep zero velocity and their positions; their stress is computed like any other.
 
-use crate::contact::{particle_contact_pressure, ContactInput, ContactModel, PenaltyContact};
 use crate::core::{Core, Formulation, SphSolver};
 use crate::equations::artificial_stress::artificial_stress_tensor;
 use crate::equations::constitutive::stress_rate;
@@ -23,7 +22,7 @@ use crate::integrator;
 use crate::kernel::Kernel;
 use crate::math::{Matrix, Real, Vector};
 use crate::neighbours::NeighbourList;
-use crate::setup::{set_up, surface_normals, surface_state, Setup};
+use crate::setup::{set_up, surface_normals, surface_state};
 // The settings and bodies are the shared set-up's; the solver's API names them here.
 pub use crate::setup::{BodyInfo, BodySetup, SolverSettings, DEFAULT_NEIGHBOUR_SKIN};
 pub use crate::simulation::Simulation;
@@ -42,11 +41,8 @@ pub struct UpdatedLagrangian<K, const D: usize> {
     pub(crate) kin: Vec<Kinematics<D>>,
     pub(crate) acc: Vec<Acceleration<D>>,
     pub(crate) art: Vec<Matrix<D>>,
-    /// The penalty contact (with more than one body and `settings.penalty`); otherwise the kernel-radius contact
-    /// acts through the pair sums.
-    pub(crate) penalty: Option<PenaltyContact<K>>,
-    /// Scratch for the penalty contact's accelerations.
-    pub(crate) penalty_acc: Vec<Vector<D>>,
+    /// Scratch for the contact model's accelerations (a model that exerts forces: the penalty contact).
+    pub(crate) contact_acc: Vec<Vector<D>>,
     pub(crate) rebuilds: u64,
     kernel: PhantomData<K>,
 }
@@ -71,16 +67,12 @@ impl<K: Kernel, const D: usize> UpdatedLagrangianSolver<K, D> {
                 body.name
             )));
         }
-        let Setup {
-            settings,
-            radii,
-            bodies: infos,
-            sound_speed,
-            particles,
-            clock,
-            given_surface,
-        } = set_up::<K, D>(settings, &bodies)?;
-        let n = particles.len();
+        let setup = set_up::<K, D>(settings, &bodies)?;
+        let given_surface = setup.given_surface.clone();
+        let radii = setup.radii;
+        let n = setup.particles.len();
+        let body_sizes: Vec<usize> = bodies.iter().map(|b| b.positions.len()).collect();
+        let core = Core::new(setup, &[], &body_sizes, None, Vec::new())?;
         let zero_kin = Kinematics {
             correction: Matrix::<D>::identity(),
             velocity_gradient: Matrix::<D>::zeros(),
@@ -90,26 +82,6 @@ impl<K: Kernel, const D: usize> UpdatedLagrangianSolver<K, D> {
             total: Vector::<D>::zeros(),
             contact: Vector::<D>::zeros(),
         };
-        let penalty = match &settings.penalty {
-            Some(pc) if infos.len() > 1 => Some(PenaltyContact::<K>::new(*pc, settings.spacing)),
-            _ => None,
-        };
-        let contact_dt = match &penalty {
-            Some(pc) => ContactModel::<D>::stable_time_step(pc, &particles.mass, settings.cfl),
-            None => Real::INFINITY,
-        };
-        let core = Core {
-            clock,
-            settings,
-            radii,
-            bodies: infos,
-            sound_speed,
-            particles,
-            contact_dt,
-            hubs: Vec::new(),
-            time: 0.0,
-            step: 0,
-        };
         let formulation = UpdatedLagrangian {
             neighbours: NeighbourList::default(),
             list_positions: Vec::new(),
@@ -117,8 +89,7 @@ impl<K: Kernel, const D: usize> UpdatedLagrangianSolver<K, D> {
             kin: vec![zero_kin; n],
             acc: vec![zero_acc; n],
             art: Vec::new(),
-            penalty,
-            penalty_acc: Vec::new(),
+            contact_acc: Vec::new(),
             rebuilds: 0,
             kernel: PhantomData,
         };
@@ -226,21 +197,6 @@ impl<K: Kernel, const D: usize> Formulation<D> for UpdatedLagrangian<K, D> {
         self.stage_artificial_stress(core);
         self.stage_accelerations(core);
     }
-
-    fn in_contact(&self, _core: &Core<D>) -> Vec<bool> {
-        self.acc
-            .iter()
-            .map(|a| a.contact != Vector::<D>::zeros())
-            .collect()
-    }
-
-    fn max_contact_pressure(&self, core: &Core<D>) -> Real {
-        particle_contact_pressure(
-            core.settings.spacing,
-            self.acc.iter().map(|a| &a.contact),
-            &core.particles.mass,
-        )
-    }
 }
 
 impl<K: Kernel, const D: usize> UpdatedLagrangian<K, D> {
@@ -265,8 +221,10 @@ impl<K: Kernel, const D: usize> UpdatedLagrangian<K, D> {
 
     /// Stage 1, after evaluating this step's pairs (which stage 3 reuses at the same positions).
     fn stage_kinematics(&mut self, core: &Core<D>) {
+        // Eq. (13): pairs across bodies enter the sums as the kernel-radius contact's filter admits them.
+        let across = core.contact.pair_filter();
         self.pairs
-            .update::<K>(&core.fields(), &self.neighbours, &core.radii);
+            .update::<K>(&core.fields(), &self.neighbours, &core.radii, across);
         kinematics::<K, D>(
             &core.fields(),
             &self.neighbours,
@@ -314,7 +272,7 @@ impl<K: Kernel, const D: usize> UpdatedLagrangian<K, D> {
             .for_each(|((r, s), &rho)| *r = artificial_stress_tensor(s, rho, art.epsilon));
     }
 
-    fn stage_accelerations(&mut self, core: &Core<D>) {
+    fn stage_accelerations(&mut self, core: &mut Core<D>) {
         let p = &core.particles;
         let scaled = scaled_stresses(&p.stress, &p.density, &self.kin);
         let inputs = MomentumInputs {
@@ -336,19 +294,13 @@ impl<K: Kernel, const D: usize> UpdatedLagrangian<K, D> {
             &settings,
             &mut self.acc,
         );
-        if let Some(pc) = &mut self.penalty {
-            self.penalty_acc
+        if core.contact.exerts_forces() {
+            self.contact_acc
                 .resize(self.acc.len(), Vector::<D>::zeros());
-            let input = ContactInput {
-                fields: core.fields(),
-                candidates: &self.neighbours,
-                reference: &[],
-                deformation: &[],
-            };
-            pc.accelerations(&input, 0.0, &mut self.penalty_acc);
+            core.contact_accelerations(&self.neighbours, &[], &[], 0.0, &mut self.contact_acc);
             self.acc
                 .par_iter_mut()
-                .zip(self.penalty_acc.par_iter())
+                .zip(self.contact_acc.par_iter())
                 .for_each(|(a, c)| {
                     a.total += c;
                     a.contact += c;

@@ -7,7 +7,8 @@ use sph::diagnostics::body_stats;
 use sph::neighbours::NeighbourList;
 use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver, DEFAULT_HOURGLASS};
 use sph::{
-    BodySetup, CubicSpline, ElasticMaterial, Kernel, Simulation, UpdatedLagrangianSolver, SolverSettings, Vector,
+    BodySetup, CubicSpline, ElasticMaterial, Kernel, Simulation, SolverSettings,
+    UpdatedLagrangianSolver, Vector,
 };
 
 type Tl = TotalLagrangianSolver<CubicSpline, 2>;
@@ -445,10 +446,18 @@ fn ring_settings(dx: f64) -> SolverSettings {
     SolverSettings::paper(dx)
 }
 
+/// The rings' settings with the particle-pair penalty contact (the total-Lagrangian formulation's).
+fn tl_ring_settings(dx: f64) -> SolverSettings {
+    SolverSettings {
+        contact: sph::Contact::new(sph::equations::penalty::PenaltySettings::default()),
+        ..ring_settings(dx)
+    }
+}
+
 #[test]
 fn colliding_rubber_rings_rebound_without_fracture_or_zig_zag() {
     let sim = Tl::new(
-        ring_settings(RING_DX),
+        tl_ring_settings(RING_DX),
         rings(RING_DX),
         TlSettings::default(),
     )

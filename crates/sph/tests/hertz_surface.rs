@@ -11,7 +11,7 @@ mod common;
 
 use common::cylinder_cap;
 use sph::equations::surface_contact::SurfaceContactSettings;
-use sph::total_lagrangian::{TlContact, TlSettings, TotalLagrangianSolver};
+use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
 use sph::{CubicSpline, ElasticMaterial, SolverSettings};
 
 const RHO_1: f64 = 14.365e-3;
@@ -33,16 +33,17 @@ fn study(dx: f64, speed: f64, end: f64, print_curve: bool) -> HertzRun {
     let m = ElasticMaterial::STEEL;
     let e_star = m.youngs_modulus / (2.0 * (1.0 - m.poisson_ratio * m.poisson_ratio));
     let r = 1.0 / (1.0 / RHO_1 + 1.0 / RHO_2);
-    let tl = TlSettings {
+    let tl = TlSettings::default();
+    let settings = SolverSettings {
         // Hertz is elastic: the contact dashpot (a pressure proportional to the closing rate) is off.
-        contact: TlContact::Surface(SurfaceContactSettings {
+        contact: sph::Contact::new(SurfaceContactSettings {
             damping: 0.0,
             ..SurfaceContactSettings::default()
         }),
-        ..TlSettings::default()
+        ..SolverSettings::paper(dx)
     };
     let mut solver = TotalLagrangianSolver::<CubicSpline, 2>::new(
-        SolverSettings::paper(dx),
+        settings,
         vec![
             cylinder_cap("pinion", RHO_1, -1.0, dx, speed, HALF_WIDTH, DEPTH),
             cylinder_cap("wheel", RHO_2, 1.0, dx, speed, HALF_WIDTH, DEPTH),

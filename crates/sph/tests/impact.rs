@@ -6,7 +6,9 @@ mod common;
 use common::{block, with_threads};
 use sph::diagnostics::body_stats;
 use sph::interpolate::interpolate;
-use sph::{CubicSpline, ElasticMaterial, UpdatedLagrangianSolver, SolverSettings, StressState, Vector};
+use sph::{
+    CubicSpline, ElasticMaterial, SolverSettings, StressState, UpdatedLagrangianSolver, Vector,
+};
 
 const DX: f64 = 0.125e-3;
 
@@ -227,7 +229,7 @@ fn wave_front_travels_at_the_p_wave_speed() {
 #[test]
 fn equal_block_impact_with_penalty_contact() {
     let mut settings = SolverSettings::paper(DX);
-    settings.penalty = Some(sph::equations::penalty::PenaltySettings::default());
+    settings.contact = sph::Contact::new(sph::equations::penalty::PenaltySettings::default());
     let mut solver = equal_blocks(settings, NX, NY, V_REL);
     let c = ElasticMaterial::STEEL.p_wave_speed(StressState::PlaneStrain);
     let t_return = return_time();

@@ -9,28 +9,31 @@ mod common;
 
 use common::{block_with_surface, disc_with_surface, with_threads};
 use sph::diagnostics::body_stats;
+use sph::equations::penalty::PenaltySettings;
 use sph::equations::surface_contact::SurfaceContactSettings;
-use sph::total_lagrangian::{TlContact, TlSettings, TotalLagrangianSolver};
+use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
+use sph::Contact;
 use sph::{CubicSpline, ElasticMaterial, SolverSettings, StressState};
 
 type Tl = TotalLagrangianSolver<CubicSpline, 2>;
 
 const DX: f64 = 0.2e-3;
 
-fn surface_settings(damping: f64, friction: f64) -> TlSettings {
-    TlSettings {
-        contact: TlContact::Surface(SurfaceContactSettings {
+/// The paper's settings at `dx` with the surface contact of `damping` and `friction`.
+fn surface_settings(dx: f64, damping: f64, friction: f64) -> SolverSettings {
+    SolverSettings {
+        contact: Contact::new(SurfaceContactSettings {
             damping,
             friction,
             ..SurfaceContactSettings::default()
         }),
-        ..TlSettings::default()
+        ..SolverSettings::paper(dx)
     }
 }
 
 /// Two blocks, 20 mm wide, meeting on y = 0 at `v` each: the lower one of spacing DX and 25 rows (5 mm), the
 /// upper one of spacing `ratio` DX and as many rows as fill 5 mm.
-fn blocks(ratio: f64, v: [f64; 2], settings: SolverSettings, tl: TlSettings) -> Tl {
+fn blocks(ratio: f64, v: [f64; 2], settings: SolverSettings) -> Tl {
     let width = 20e-3;
     let depth = 5e-3;
     let d2 = ratio * DX;
@@ -51,7 +54,7 @@ fn blocks(ratio: f64, v: [f64; 2], settings: SolverSettings, tl: TlSettings) -> 
         d2,
         [-v[0], -v[1]],
     );
-    Tl::new(settings, vec![lower, upper], tl).unwrap()
+    Tl::new(settings, vec![lower, upper], TlSettings::default()).unwrap()
 }
 
 /// The contact patch test: flat blocks with spacings dx and 0.7 dx, impact at 1 m/s (0.5 m/s each). While the
@@ -61,12 +64,7 @@ fn blocks(ratio: f64, v: [f64; 2], settings: SolverSettings, tl: TlSettings) -> 
 #[test]
 fn contact_patch_test_unlike_spacings_uniform_pressure_at_rho_c_v_over_2() {
     let v_rel: f64 = 1.0;
-    let mut solver = blocks(
-        0.7,
-        [0.0, 0.5 * v_rel],
-        SolverSettings::paper(DX),
-        surface_settings(1.0, 0.0),
-    );
+    let mut solver = blocks(0.7, [0.0, 0.5 * v_rel], surface_settings(DX, 1.0, 0.0));
     let m = ElasticMaterial::STEEL;
     let c = m.p_wave_speed(StressState::PlaneStrain);
     let expected = m.density * c * v_rel / 2.0;
@@ -136,9 +134,9 @@ fn energy_deviation(mut solver: Tl, end: f64) -> (f64, bool, bool) {
 /// also slide, and two blocks with unlike spacings (dx, 0.8 dx) meeting face to face.
 #[test]
 fn energy_is_conserved_through_a_surface_contact() {
-    let mut settings = SolverSettings::paper(DX);
+    let mut settings = surface_settings(DX, 0.0, 0.0);
     settings.viscosity = None;
-    let tl = surface_settings(0.0, 0.0);
+    let tl = TlSettings::default();
     let (r, offset): (f64, f64) = (3e-3, 1e-3);
     let cx = (r * r - offset * offset).sqrt();
     let discs = vec![
@@ -175,11 +173,11 @@ fn energy_is_conserved_through_a_surface_contact() {
 #[test]
 fn friction_impulse_is_mu_times_the_normal_impulse_while_sliding() {
     let mu = 0.3;
-    let mut settings = SolverSettings::paper(DX);
+    let mut settings = surface_settings(DX, 0.0, mu);
     settings.viscosity = None;
     let plate = block_with_surface("plate", [-6e-3, -2e-3], 60, 10, DX, [0.0, 0.0]);
     let striker = block_with_surface("striker", [-2e-3, 0.0], 20, 10, DX, [4.0, -1.0]);
-    let mut solver = Tl::new(settings, vec![plate, striker], surface_settings(0.0, mu)).unwrap();
+    let mut solver = Tl::new(settings, vec![plate, striker], TlSettings::default()).unwrap();
     let v0 = body_stats(&solver)[1].com_velocity();
     let mut touched = false;
     while solver.time() < 3.0e-6 {
@@ -205,12 +203,7 @@ fn friction_impulse_is_mu_times_the_normal_impulse_while_sliding() {
 fn surface_contact_results_do_not_depend_on_the_thread_count() {
     let run = |threads| {
         with_threads(threads, || {
-            let mut s = blocks(
-                0.7,
-                [0.2, 0.5],
-                SolverSettings::paper(DX),
-                surface_settings(1.0, 0.2),
-            );
+            let mut s = blocks(0.7, [0.2, 0.5], surface_settings(DX, 1.0, 0.2));
             for _ in 0..60 {
                 s.step().unwrap();
             }
@@ -229,16 +222,17 @@ fn surface_contact_results_do_not_depend_on_the_thread_count() {
 fn pressed_blocks(surface: bool) -> TotalLagrangianSolver<sph::WendlandC2, 2> {
     let dx = 0.5e-3;
     let contact = match surface {
-        true => TlContact::Surface(SurfaceContactSettings::default()),
-        false => TlSettings::default().contact,
+        true => Contact::new(SurfaceContactSettings::default()),
+        false => Contact::new(PenaltySettings::default()),
     };
-    let tl = TlSettings {
+    let settings = SolverSettings {
         contact,
-        ..TlSettings::default()
+        ..SolverSettings::paper(dx)
     };
+    let tl = TlSettings::default();
     let lower = block_with_surface("lower", [-5e-3, -4e-3], 20, 8, dx, [0.0, 0.0]);
     let upper = block_with_surface("upper", [-3e-3, -0.2 * dx], 12, 6, dx, [0.0, 0.0]);
-    TotalLagrangianSolver::new(SolverSettings::paper(dx), vec![lower, upper], tl).unwrap()
+    TotalLagrangianSolver::new(settings, vec![lower, upper], tl).unwrap()
 }
 
 /// The contact accelerations of trial positions alone (`contact_accelerations_at`, for static solutions): at the

@@ -9,7 +9,8 @@ use sph::diagnostics::body_stats;
 use sph::equations::penalty::PenaltySettings;
 use sph::interpolate::interpolate;
 use sph::total_lagrangian::deformation::st_venant_kirchhoff;
-use sph::total_lagrangian::{TlContact, TlSettings, TotalLagrangianSolver};
+use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
+use sph::Contact;
 use sph::{CubicSpline, ElasticMaterial, Matrix, SolverSettings, StressState, Vector};
 
 type Tl = TotalLagrangianSolver<CubicSpline, 2>;
@@ -210,8 +211,17 @@ const NX: usize = 40;
 const NY: usize = 80;
 const V_REL: f64 = 1.0;
 
+/// Two equal blocks meeting through the contact of `settings`.
 fn equal_blocks(settings: SolverSettings, tl: TlSettings, nx: usize, ny: usize) -> Tl {
     Tl::new(settings, common::equal_blocks(nx, ny, BLOCK_DX, V_REL), tl).unwrap()
+}
+
+/// The paper's settings at the blocks' spacing with the particle-pair penalty contact of `penalty`.
+fn penalty_settings(penalty: PenaltySettings) -> SolverSettings {
+    SolverSettings {
+        contact: Contact::new(penalty),
+        ..SolverSettings::paper(BLOCK_DX)
+    }
 }
 
 struct Impact {
@@ -298,7 +308,7 @@ fn equal_block_impact_through_penalty_contact() {
     let expected = -m.density * c * V_REL / 2.0;
     let impact_force = expected.abs() * NY as f64 * BLOCK_DX;
     let rec = run_impact(
-        SolverSettings::paper(BLOCK_DX),
+        penalty_settings(PenaltySettings::default()),
         TlSettings::default(),
         2.2 * t_return,
         t_return,
@@ -325,7 +335,7 @@ fn equal_block_impact_through_penalty_contact() {
     assert!(rec.com_velocity[0] < -0.35 * V_REL && rec.com_velocity[1] > 0.35 * V_REL);
     assert!(rec.max_tension <= 0.0);
 
-    let mut plain = SolverSettings::paper(BLOCK_DX);
+    let mut plain = penalty_settings(PenaltySettings::default());
     plain.viscosity = None;
     let rec = run_impact(
         plain.clone(),
@@ -342,13 +352,11 @@ fn equal_block_impact_through_penalty_contact() {
         100.0 * rec.energy_deviation
     );
     assert!((rec.traction / expected - 1.0).abs() < 0.05);
-    let conservative = TlSettings {
-        hourglass: 0.0,
-        contact: TlContact::Penalty(PenaltySettings {
-            damping: 0.0,
-            ..PenaltySettings::default()
-        }),
-    };
+    let conservative = TlSettings { hourglass: 0.0 };
+    plain.contact = Contact::new(PenaltySettings {
+        damping: 0.0,
+        ..PenaltySettings::default()
+    });
     let rec = run_impact(plain, conservative, 2.2 * t_return, t_return);
     println!(
         "viscosity, hourglass control and contact damping off: traction error {:.2}%, rebound {:?}, largest \
@@ -365,7 +373,7 @@ fn results_do_not_depend_on_the_thread_count() {
     let run = |threads: usize| {
         with_threads(threads, || {
             let mut solver = equal_blocks(
-                SolverSettings::paper(BLOCK_DX),
+                penalty_settings(PenaltySettings::default()),
                 TlSettings::default(),
                 12,
                 10,

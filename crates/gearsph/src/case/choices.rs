@@ -2,8 +2,8 @@
 //! the resolved case and the outputs all use.
 
 use super::{
-    ContactChoice, Correction, DrivenFixed, FormulationChoice, KernelChoice, Plane, ProbeFollow, Scheme,
-    StressRate,
+    ContactChoice, Correction, DrivenFixed, FormulationChoice, KernelChoice, Plane, ProbeFollow,
+    Scheme, StressRate,
 };
 
 /// A value a case key names: `CHOICES` lists every value with its name in case files.
@@ -71,11 +71,7 @@ impl CaseChoice for FormulationChoice {
 }
 
 impl CaseChoice for ContactChoice {
-    const CHOICES: &'static [(&'static str, Self)] = &[
-        ("kernel_radius", ContactChoice::KernelRadius),
-        ("penalty", ContactChoice::Penalty),
-        ("surface", ContactChoice::Surface),
-    ];
+    const CHOICES: &'static [(&'static str, Self)] = super::scheme::CONTACT_CHOICES;
 }
 
 impl CaseChoice for Correction {

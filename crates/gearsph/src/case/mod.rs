@@ -25,6 +25,7 @@ mod parse;
 mod problem;
 mod reader;
 mod resolved;
+pub mod scheme;
 mod validate;
 
 use problem::syntax_problem;
@@ -164,16 +165,22 @@ pub enum FormulationChoice {
     TotalLagrangian,
 }
 
-/// How bodies interact.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ContactChoice {
-    /// Per-body-pair kernel radius, Imin & Geni (2014) eq. (13) (`"kernel_radius"`, the paper's scheme).
-    KernelRadius,
-    /// Penalty forces between particles of different bodies (`"penalty"`).
-    Penalty,
-    /// Surface-to-surface penalty contact at the bodies' exact surfaces (`"surface"`, the recommended scheme in
-    /// 2D; sph::equations::surface_contact).
-    Surface,
+/// How bodies interact (`solver.contact`): a row of the scheme table ([`scheme::CONTACT_ROWS`]).
+#[derive(Clone, Copy)]
+pub struct ContactChoice(&'static scheme::ContactRow);
+
+impl PartialEq for ContactChoice {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.name == other.0.name
+    }
+}
+
+impl Eq for ContactChoice {}
+
+impl std::fmt::Debug for ContactChoice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "ContactChoice({:?})", self.0.name)
+    }
 }
 
 /// A set of numerical choices made together (`solver.scheme`); keys a case sets explicitly override it.
@@ -207,17 +214,17 @@ impl Scheme {
         match (self, dimension) {
             (Scheme::Paper, _) => SchemeChoices {
                 formulation: FormulationChoice::UpdatedLagrangian,
-                contact: ContactChoice::KernelRadius,
+                contact: ContactChoice::named("kernel_radius"),
                 surface_layers: 0,
             },
             (Scheme::Recommended, Dimension::Two) => SchemeChoices {
                 formulation: FormulationChoice::TotalLagrangian,
-                contact: ContactChoice::Surface,
+                contact: ContactChoice::named("surface"),
                 surface_layers: RECOMMENDED_SURFACE_LAYERS,
             },
             (Scheme::Recommended, Dimension::Three) => SchemeChoices {
                 formulation: FormulationChoice::TotalLagrangian,
-                contact: ContactChoice::Penalty,
+                contact: ContactChoice::named("penalty"),
                 surface_layers: 0,
             },
         }
@@ -724,7 +731,7 @@ impl Case {
                 cfl: 0.3,
                 scheme: Scheme::Recommended,
                 formulation: FormulationChoice::TotalLagrangian,
-                contact: ContactChoice::Surface,
+                contact: ContactChoice::named("surface"),
                 friction: 0.0,
                 correction: Correction::Cspm,
                 stress_rate: StressRate::Jaumann,

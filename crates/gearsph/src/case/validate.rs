@@ -2,7 +2,7 @@
 //! resolution. Also the warnings about legal but suspicious settings.
 
 use super::geometry::{norm, overlap, Overlap};
-use super::resolved::number as fmt;
+pub(super) use super::resolved::number as fmt;
 use super::*;
 
 /// Fewest particles across the thinnest part of a simple body: below this the body has no interior particle
@@ -98,7 +98,6 @@ fn fmt_point(p: Point, dim: usize) -> String {
 /// vertex spacing).
 fn graded_surfaces(c: &mut Checker, case: &Case) {
     let d = &case.discretization;
-    let s = &case.solver;
     if let Some(v) = d.surface_spacing {
         c.require(
             v > 0.0 && v <= d.spacing,
@@ -124,17 +123,8 @@ fn graded_surfaces(c: &mut Checker, case: &Case) {
             why,
         ))
     };
-    if case.gear_pair.is_none() {
-        refuse("graded particles are built along the gear surfaces: the case needs a [gear_pair]");
-    }
-    if case.domain.dimension == Dimension::Three {
-        refuse("graded particles are implemented for 2D gear models");
-    }
-    if s.formulation != FormulationChoice::TotalLagrangian || s.contact != ContactChoice::Surface {
-        refuse(
-            "graded particles need solver.formulation = \"total_lagrangian\" (a smoothing length per particle) \
-             and solver.contact = \"surface\" (solver.scheme = \"recommended\")",
-        );
+    if let Some(why) = super::scheme::graded_refusal(case) {
+        refuse(&why);
     }
 }
 
@@ -218,51 +208,8 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
         s.friction,
         "Coulomb coefficient of the surface contact (solver.contact = \"surface\")",
     );
-    if s.friction > 0.0 && s.contact != ContactChoice::Surface {
-        c.problems.push(Problem::with_value(
-            "solver.friction",
-            fmt(s.friction),
-            "friction is a property of the surface contact; set solver.contact = \"surface\" or friction = 0",
-        ));
-    }
-    if s.contact == ContactChoice::Surface {
-        if s.formulation != FormulationChoice::TotalLagrangian {
-            c.problems.push(Problem::with_value(
-                "solver.contact",
-                "\"surface\"",
-                "the surface contact moves the surfaces with each particle's deformation gradient, which the \
-                 total-Lagrangian formulation computes: set solver.formulation = \"total_lagrangian\"",
-            ));
-        }
-        if case.domain.dimension == Dimension::Three {
-            c.problems.push(Problem::with_value(
-                "solver.contact",
-                "\"surface\"",
-                "the surface contact is implemented for 2D models; in 3D use \"penalty\"",
-            ));
-        }
-        if case
-            .gear_pair
-            .as_ref()
-            .is_some_and(|g| g.surface_layers == 0 && !d.is_graded())
-        {
-            c.problems.push(Problem::with_value(
-                "gear_pair.surface_layers",
-                "0",
-                "the surface contact needs gears with surface-fitted layers (their outermost layer carries the \
-                 contact surface): at least 1",
-            ));
-        }
-    }
+    c.problems.extend(super::scheme::combination_problems(case));
     graded_surfaces(&mut c, case);
-    if s.formulation == FormulationChoice::TotalLagrangian && s.contact == ContactChoice::KernelRadius {
-        c.problems.push(Problem::with_value(
-            "solver.contact",
-            "\"kernel_radius\"",
-            "the total-Lagrangian formulation (solver.formulation = \"total_lagrangian\") has no kernel sums \
-             between bodies; its contact is \"penalty\": set solver.contact = \"penalty\"",
-        ));
-    }
 
     let o = &case.output;
     c.positive("output.snapshot_interval", o.snapshot_interval, "s");
@@ -598,7 +545,7 @@ pub(super) fn warnings(case: &Case) -> Vec<String> {
                 .to_string(),
         );
     }
-    if s.correction == Correction::None && s.contact == ContactChoice::KernelRadius {
+    if s.correction == Correction::None && s.contact == ContactChoice::named("kernel_radius") {
         w.push(
             "solver.correction = \"none\" with kernel-radius contact: truncated supports at surfaces and contacts \
              are not compensated"

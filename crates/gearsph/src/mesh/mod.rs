@@ -13,9 +13,7 @@
 pub mod outputs;
 pub mod statics;
 
-use crate::case::{
-    AxisSpec, Case, ContactPointChoice, Dimension, DrivenFixed, FormulationChoice, TeethModelled,
-};
+use crate::case::{AxisSpec, Case, ContactPointChoice, DrivenFixed, TeethModelled};
 use crate::gear_stress::{fillet_storage, root_stress};
 use crate::model::{self, GearModel};
 use crate::{AppError, AppResult};
@@ -137,23 +135,10 @@ fn position_case(case: &Case, roll: f64) -> Case {
 
 /// Checks what the analysis needs of the case.
 fn check_case(case: &Case) -> AppResult<()> {
-    if case.gear_pair.is_none() {
-        return Err(AppError::bad_input(
-            "gearsph mesh needs a [gear_pair] in the case",
-        ));
+    match crate::case::scheme::mesh_refusal(case) {
+        Some(why) => Err(AppError::bad_input(why)),
+        None => Ok(()),
     }
-    if case.domain.dimension != Dimension::Two {
-        return Err(AppError::bad_input(
-            "domain.dimension = 3: gearsph mesh is implemented for 2D models (the surface contact is 2D)",
-        ));
-    }
-    if case.solver.formulation != FormulationChoice::TotalLagrangian {
-        return Err(AppError::bad_input(
-            "solver.formulation = \"updated_lagrangian\": gearsph mesh needs the total-Lagrangian formulation \
-             (solver.scheme = \"recommended\")",
-        ));
-    }
-    Ok(())
 }
 
 /// Runs the analysis.

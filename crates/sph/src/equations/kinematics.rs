@@ -11,10 +11,11 @@
 //! with it `drho_i/dt = -rho_i tr(L_i)`, the same equation with the corrected divergence.
 
 use super::eq9::{continuity_term, correction_moment_term, velocity_gradient_term};
+use super::kernel_radius::KernelRadiusFilter;
 use super::pair_cache::PairCache;
 use super::FieldsView;
 use crate::kernel::Kernel;
-use crate::math::{try_inverse, Matrix, Real, Vector};
+use crate::math::{try_inverse, Matrix, Real};
 use crate::neighbours::NeighbourList;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -22,27 +23,6 @@ use serde::{Deserialize, Serialize};
 /// Below this determinant (of `M_i`, which is the identity for a full support) the correction is not applied:
 /// the particle has too few neighbours for `M_i` to be inverted reliably.
 pub const MIN_CORRECTION_DETERMINANT: Real = 1e-2;
-
-/// Whether a pair of particles of different bodies interacts in this step.
-///
-/// The kernel-radius contact (eq. 13) lets the bodies act as one continuum across the contact; left alone it
-/// would also carry tension and glue them. A pair across bodies is therefore active only while it is closing
-/// (`v_ij . x_ij < 0`) or while the normal stress across it, `e . (sigma_i + sigma_j)/2 . e`, is compressive.
-/// Once the stress across the contact turns tensile and the particles no longer approach, they see each other
-/// no more: the surfaces are free again and the bodies can separate.
-#[inline]
-pub fn contact_pair_active<const D: usize>(
-    x_ij: &Vector<D>,
-    v_ij: &Vector<D>,
-    sigma_i: &Matrix<D>,
-    sigma_j: &Matrix<D>,
-) -> bool {
-    if v_ij.dot(x_ij) < 0.0 {
-        return true;
-    }
-    let normal_stress = x_ij.dot(&((sigma_i + sigma_j) * x_ij));
-    normal_stress < 0.0
-}
 
 /// Outputs of stage 1 for one particle.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize)]
@@ -72,7 +52,9 @@ pub fn kinematics_of<K: Kernel, const D: usize>(
         let j = p.j;
         let x_ij = x_i - f.position[j];
         let v_ij = v_i - f.velocity[j];
-        if f.body[j] != b_i && !contact_pair_active(&x_ij, &v_ij, &f.stress[i], &f.stress[j]) {
+        if f.body[j] != b_i
+            && !KernelRadiusFilter::pair_active(&x_ij, &v_ij, &f.stress[i], &f.stress[j])
+        {
             continue;
         }
         let v_j = f.mass[j] / f.density[j];

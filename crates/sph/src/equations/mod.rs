@@ -1,11 +1,12 @@
 //! The governing equations, one small unit per equation (Imin & Geni 2014, eqs. 8-10 and 13, corrected).
 //!
 //! Each stage is a gather loop over particles (each particle writes only its own outputs), reading the fields
-//! through a [`FieldsView`]. Stages write rates; only the integrator in [`crate::solver`] changes the state.
+//! through a [`FieldsView`]. Stages write rates; only the core's integrator ([`crate::core`]) changes the state.
 
 pub mod artificial_stress;
 pub mod constitutive;
 pub mod eq9;
+pub mod kernel_radius;
 pub mod kinematics;
 pub mod momentum;
 pub mod pair;
@@ -15,12 +16,27 @@ pub mod surface_contact;
 pub mod viscosity;
 
 use crate::math::{Matrix, Real, Vector};
+use crate::particles::Particles;
 
-impl<const D: usize> FieldsView<'_, D> {
+impl<'a, const D: usize> FieldsView<'a, D> {
+    /// The fields of `p`.
+    pub fn of(p: &'a Particles<D>) -> Self {
+        FieldsView {
+            position: &p.position,
+            velocity: &p.velocity,
+            mass: &p.mass,
+            density: &p.density,
+            stress: &p.stress,
+            body: &p.body,
+            depth: &p.depth,
+            normal: &p.normal,
+        }
+    }
+
     /// Surface gap of particles `i` and `j` of different bodies at separation `x_ij`.
     #[inline]
     pub fn gap(&self, i: usize, j: usize, x_ij: &Vector<D>) -> Real {
-        pair::surface_gap(
+        kernel_radius::surface_gap(
             x_ij,
             &self.normal[i],
             &self.normal[j],
@@ -45,8 +61,8 @@ pub struct FieldsView<'a, const D: usize> {
     pub stress: &'a [Matrix<D>],
     /// Body index of each particle.
     pub body: &'a [u16],
-    /// Depth of each particle below its body's surface, m (see [`pair::surface_gap`]).
+    /// Depth of each particle below its body's surface, m (see [`kernel_radius::surface_gap`]).
     pub depth: &'a [Real],
-    /// Outward surface normal of each particle (zero deep inside), see [`pair::surface_gap`].
+    /// Outward surface normal of each particle (zero deep inside), see [`kernel_radius::surface_gap`].
     pub normal: &'a [Vector<D>],
 }

@@ -5,10 +5,11 @@
 //! `dv_i/dt = sum_j m_j [ (sigma_i/rho_i^2) B_i^T + (sigma_j/rho_j^2) B_j^T - Pi_ij I + f_ij^n (R_i + R_j) ] grad_i W_ij`.
 //! The pair force is antisymmetric, so linear momentum is conserved exactly, across contacts too.
 //! Across bodies a pair's stress force is kept only while it pushes the particles apart (see
-//! [`super::kinematics::contact_pair_active`]): contact transmits compression and shear, never tension.
+//! [`super::kernel_radius::KernelRadiusFilter`]): contact transmits compression and shear, never tension.
 
 use super::artificial_stress::ArtificialStress;
 use super::eq9::stress_term;
+use super::kernel_radius::KernelRadiusFilter;
 use super::kinematics::Kinematics;
 use super::pair::KernelRadii;
 use super::pair_cache::PairCache;
@@ -81,7 +82,7 @@ pub fn acceleration_of<K: Kernel, const D: usize>(
             }
         }
         let v_ij = v_i - f.velocity[j];
-        if !same && a.dot(&x_ij) <= 0.0 {
+        if !same && !KernelRadiusFilter::transmits(&a, &x_ij) {
             // A tensile contact pair: the bodies are free to separate.
             a = Vector::<D>::zeros();
         }

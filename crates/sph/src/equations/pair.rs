@@ -3,7 +3,8 @@
 use crate::kernel::Kernel;
 use crate::math::{Real, Vector};
 
-/// Kernel radii of eq. (13): the support of a pair is `2h` inside a body and `contact_cutoff` between bodies.
+/// Kernel radii of eq. (13): the support of a pair is `2h` inside a body and `contact_cutoff` between bodies
+/// (applied by the kernel-radius contact's filter, [`super::kernel_radius::KernelRadiusFilter`]).
 ///
 /// Imin & Geni (2014) eq. (13) give the kernel radius k h_ij as 2 x 1.2 dx inside a body and 1.0 dx between
 /// bodies, so that two bodies interact only once their surfaces (dx/2 outside the outermost particle centres)
@@ -12,7 +13,7 @@ use crate::math::{Real, Vector};
 /// surface particle meets only the one particle facing it, while in the bulk every pair straddling a plane
 /// carries force across it (docs/physics.md gives the measurements). gearsph therefore keeps the contact radius
 /// as the *touching criterion* and lets touching bodies interact as one continuum: a pair (i, j) of different
-/// bodies interacts, with the body's kernel W(r, h), when `r_ij < 2h` and its surface gap (see [`surface_gap`])
+/// bodies interacts, with the body's kernel W(r, h), when `r_ij < 2h` and its surface gap (see [`super::kernel_radius::surface_gap`])
 /// is below the contact radius. Across a flat contact every pair that would straddle the plane inside one body
 /// then interacts, and the contact opens and closes where eq. (13) says: when the outermost particle layers
 /// are one contact radius apart.
@@ -56,15 +57,15 @@ pub struct Pair<const D: usize> {
 }
 
 impl<const D: usize> Pair<D> {
-    /// The pair if `j` lies inside `i`'s support and, for particles of different bodies, the surfaces touch
-    /// (`gap(x_ij)` below the contact cut-off, see [`KernelRadii`]); else `None`.
+    /// The pair if `j` lies inside `i`'s support and, for particles of different bodies, `admit_across(x_ij)`
+    /// admits it (the kernel-radius contact's filter, [`super::kernel_radius`]); else `None`.
     #[inline]
     pub fn new<K: Kernel>(
         x_i: &Vector<D>,
         x_j: &Vector<D>,
         same_body: bool,
         radii: &KernelRadii,
-        gap: impl FnOnce(&Vector<D>) -> Real,
+        admit_across: impl FnOnce(&Vector<D>) -> bool,
     ) -> Option<Self> {
         let h = radii.h;
         let x_ij = x_i - x_j;
@@ -74,7 +75,7 @@ impl<const D: usize> Pair<D> {
             return None;
         }
         let r = r2.sqrt();
-        if !same_body && gap(&x_ij) >= radii.contact_cutoff {
+        if !same_body && !admit_across(&x_ij) {
             return None;
         }
         let grad_w = x_ij * (K::dw_dr::<D>(r, h) / r);
@@ -94,35 +95,10 @@ impl<const D: usize> Pair<D> {
     }
 }
 
-/// Surface gap of a pair of particles of different bodies: `|x_ij . n_ij| - d_i - d_j`, the distance of the two
-/// bodies' outermost particle layers measured along the contact normal `n_ij = (n_i - n_j)/|n_i - n_j|`, from
-/// the particles' outward surface normals `n` and depths below the surface `d`. The projection is used only for
-/// surfaces that face each other (`n_i . n_j < -0.9`); elsewhere (particles deep inside without a normal, edges
-/// and corners whose normals mix two faces, two particles of one end face in 3D) the distance `r_ij - d_i - d_j`
-/// is used, which never lets particles interact before their centres are within reach.
-#[inline]
-pub fn surface_gap<const D: usize>(
-    x_ij: &Vector<D>,
-    normal_i: &Vector<D>,
-    normal_j: &Vector<D>,
-    depth_i: Real,
-    depth_j: Real,
-) -> Real {
-    let along = if normal_i.dot(normal_j) < FACING {
-        let n = normal_i - normal_j;
-        x_ij.dot(&n).abs() / n.norm()
-    } else {
-        x_ij.norm()
-    };
-    along - depth_i - depth_j
-}
-
-/// Largest `n_i . n_j` of two surfaces that face each other across a contact.
-const FACING: Real = -0.9;
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::equations::kernel_radius::{surface_gap, KernelRadiusFilter};
     use crate::kernel::CubicSpline;
 
     #[test]
@@ -130,8 +106,8 @@ mod tests {
         let radii = KernelRadii::from_spacing(1e-3, 1.2, 1.0);
         let a = Vector::<2>::new(0.1e-3, 0.2e-3);
         let b = Vector::<2>::new(1.0e-3, -0.3e-3);
-        let p = Pair::new::<CubicSpline>(&a, &b, true, &radii, |_| 0.0).unwrap();
-        let q = Pair::new::<CubicSpline>(&b, &a, true, &radii, |_| 0.0).unwrap();
+        let p = Pair::new::<CubicSpline>(&a, &b, true, &radii, |_| true).unwrap();
+        let q = Pair::new::<CubicSpline>(&b, &a, true, &radii, |_| true).unwrap();
         assert!((p.grad_w + q.grad_w).norm() < 1e-12 * p.grad_w.norm());
         // W decreases with r, so nabla_i W points from i towards j.
         assert!(p.grad_w.dot(&(b - a)) > 0.0);
@@ -145,7 +121,10 @@ mod tests {
         let at = |x: f64, y: f64| Vector::<2>::new(x, y);
         // Body i below (outward normal +y), body j above (outward normal -y), both particles on the surface.
         let (ni, nj) = (at(0.0, 1.0), at(0.0, -1.0));
-        let gap = |d_i: f64, d_j: f64| move |x: &Vector<2>| surface_gap(x, &ni, &nj, d_i, d_j);
+        let filter = KernelRadiusFilter::new(radii.contact_cutoff);
+        let gap = |d_i: f64, d_j: f64| {
+            move |x: &Vector<2>| filter.admits(surface_gap(x, &ni, &nj, d_i, d_j))
+        };
         assert!(Pair::new::<CubicSpline>(&a, &at(0.0, dx), false, &radii, gap(0.0, 0.0)).is_none());
         assert!(
             Pair::new::<CubicSpline>(&a, &at(0.0, 0.999 * dx), false, &radii, gap(0.0, 0.0))
@@ -165,7 +144,7 @@ mod tests {
             Pair::new::<CubicSpline>(&a, &at(0.0, 2.0 * dx), false, &radii, gap(0.0, dx)).is_none()
         );
         // Within a body the support is 2h = 2.4 dx.
-        assert!(Pair::new::<CubicSpline>(&a, &at(2.3 * dx, 0.0), true, &radii, |_| 0.0).is_some());
-        assert!(Pair::new::<CubicSpline>(&a, &at(2.4 * dx, 0.0), true, &radii, |_| 0.0).is_none());
+        assert!(Pair::new::<CubicSpline>(&a, &at(2.3 * dx, 0.0), true, &radii, |_| true).is_some());
+        assert!(Pair::new::<CubicSpline>(&a, &at(2.4 * dx, 0.0), true, &radii, |_| true).is_none());
     }
 }

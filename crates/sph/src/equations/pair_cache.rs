@@ -1,6 +1,7 @@
 //! The interacting pairs of a step, evaluated once: for every entry of the neighbour list the kernel gradient
 //! and value, or a mark that the pair does not interact. Stage 1 and stage 3 both read it, at the same positions.
 
+use super::kernel_radius::KernelRadiusFilter;
 use super::pair::{KernelRadii, Pair};
 use super::FieldsView;
 use crate::kernel::Kernel;
@@ -28,12 +29,14 @@ pub struct CachedPair<const D: usize> {
 
 impl<const D: usize> PairCache<D> {
     /// Evaluates every pair of the neighbour list at the current positions (see [`Pair::new`]), reusing the
-    /// cache's storage.
+    /// cache's storage; pairs across bodies interact only as the kernel-radius filter `across` admits them
+    /// (`None`: none does).
     pub fn update<K: Kernel>(
         &mut self,
         f: &FieldsView<'_, D>,
         neighbours: &NeighbourList,
         radii: &KernelRadii,
+        across: Option<&KernelRadiusFilter>,
     ) {
         let total = neighbours.pair_count();
         self.grad_w.resize(total, Vector::<D>::zeros());
@@ -44,9 +47,8 @@ impl<const D: usize> PairCache<D> {
             .zip(neighbours.pairs())
             .for_each(|((g, w), (i, j))| {
                 let same = f.body[j] == f.body[i];
-                match Pair::<D>::new::<K>(&f.position[i], &f.position[j], same, radii, |x| {
-                    f.gap(i, j, x)
-                }) {
+                let admit = |x: &Vector<D>| across.is_some_and(|k| k.admits(f.gap(i, j, x)));
+                match Pair::<D>::new::<K>(&f.position[i], &f.position[j], same, radii, admit) {
                     Some(p) => {
                         *g = p.grad_w;
                         *w = K::w::<D>(p.r, p.h);

@@ -25,7 +25,6 @@
 //! are offset) and `s = 1`: `omega_c = 2 c_p / dx` in 2D, as the shortest wave of the bulk lattice.
 
 use super::FieldsView;
-use crate::kernel::Kernel;
 use crate::math::{Real, Vector};
 use crate::neighbours::NeighbourList;
 use rayon::prelude::*;
@@ -205,8 +204,7 @@ pub fn penalty_acceleration_of<const D: usize>(
 
 /// Stage: penalty contact accelerations of every particle, in parallel; writes `out[i]`. The neighbour list
 /// must hold every pair of different bodies closer than the contact distance (a list of radius 2h + skin does).
-/// The kernel `K` is the run's; the linear law does not use it.
-pub fn penalty_accelerations<K: Kernel, const D: usize>(
+pub fn penalty_accelerations<const D: usize>(
     f: &FieldsView<'_, D>,
     neighbours: &NeighbourList,
     settings: &PenaltySettings,

@@ -3,7 +3,7 @@
 //! energies, contact surfaces).
 
 use super::{TlSettings, TotalLagrangianSolver};
-use crate::contact::{ContactInput, ContactModel};
+use crate::contact::ContactInput;
 use crate::core::Formulation;
 use crate::equations::momentum::Acceleration;
 use crate::equations::surface_contact::SurfaceContact;
@@ -112,24 +112,21 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
     /// ([`crate::equations::penalty::penalty_contact_energy`]) or of the surface contact.
     pub fn contact_energy(&self) -> Real {
         let f = &self.formulation;
-        if !f.multi_body {
-            return 0.0;
-        }
         let input = ContactInput {
             fields: self.core.fields(),
             candidates: &f.contact_list,
             reference: &f.reference,
             deformation: &f.deformation,
         };
-        f.model.energy(&input)
+        self.core.contact.energy(&input)
     }
 
     /// The surface contact's surfaces and state; `None` with the particle-pair contact.
     pub fn contact_surfaces(&self) -> Option<&SurfaceContact<D>> {
-        self.formulation.model.surfaces()
+        self.core.contact.surfaces()
     }
 
-    /// The TL settings, with the contact modulus filled in.
+    /// The TL settings.
     pub fn tl_settings(&self) -> &TlSettings {
         &self.formulation.tl
     }

@@ -15,16 +15,17 @@ use crate::checkpoint::{
     check_kernel, check_lengths, decode_solver, encode_solver, same_bits, CheckpointError,
     CoreCheckpoint,
 };
-use crate::contact::BodyContact;
-use crate::equations::surface_contact::SurfaceContactState;
+use crate::contact::ContactInput;
+use crate::equations::FieldsView;
 use crate::kernel::Kernel;
 use crate::math::{Matrix, Real, Vector};
 use crate::neighbours::NeighbourList;
 use serde::{Deserialize, Serialize};
 
 /// Version of the format written by [`TlCheckpoint::to_bytes`]; other versions are refused. Version 2 was the
-/// hand-written byte format before the serde encoding; version 3 had no hubs; version 4 had no shared core state.
-pub const TL_FORMAT_VERSION: u32 = 5;
+/// hand-written byte format before the serde encoding; version 3 had no hubs; version 4 had no shared core state;
+/// version 5 kept the surface contact's state here instead of the core's contact model's.
+pub const TL_FORMAT_VERSION: u32 = 6;
 
 /// First bytes of a total-Lagrangian checkpoint.
 const TL_MAGIC: &[u8; 8] = b"SPHTLSTA";
@@ -35,9 +36,9 @@ pub struct TlCheckpoint<const D: usize> {
     /// Name of the kernel ([`Kernel::NAME`]); saved in the header.
     #[serde(skip)]
     pub kernel: String,
-    /// The core's state: settings, particles, time, step, time-step floor, contact step, hubs.
+    /// The core's state: settings, contact, particles, time, step, time-step floor, contact step, hubs.
     pub core: CoreCheckpoint<D>,
-    /// The TL settings, contact modulus filled in (checked on restore).
+    /// The TL settings (checked on restore).
     pub tl: TlSettings,
     /// Reference positions X, m (checked on restore).
     pub reference: Vec<Vector<D>>,
@@ -55,15 +56,12 @@ pub struct TlCheckpoint<const D: usize> {
     pub list_positions: Vec<Vector<D>>,
     /// Contact searches so far.
     pub rebuilds: u64,
-    /// The surface contact's state (empty without it).
-    pub surface: SurfaceContactState<D>,
 }
 
 impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
     /// The complete state at the current step boundary.
     pub fn checkpoint(&self) -> TlCheckpoint<D> {
         let tl = &self.formulation;
-        let surfaces = self.contact_surfaces().cloned().unwrap_or_default();
         TlCheckpoint {
             kernel: K::NAME.to_string(),
             core: self.core.checkpoint(),
@@ -76,7 +74,6 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             contact: tl.contact.clone(),
             list_positions: tl.list_positions.clone(),
             rebuilds: tl.rebuilds,
-            surface: surfaces.saved_state(),
         }
     }
 
@@ -112,25 +109,18 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         if !same_bits(reference.0, reference.1) || !same_bits(&ck.volume0, &tl.volume0) {
             return mismatch("the reference configuration differs from the model's".into());
         }
-        let mut surfaces = self.contact_surfaces().cloned().unwrap_or_default();
-        let p = &ck.core.particles;
-        if !surfaces.restore_state(
-            ck.surface,
-            &p.position,
-            &tl.reference,
-            &p.velocity,
-            &ck.deformation,
-        ) {
-            return mismatch(format!(
-                "the surface-contact state does not fit the model's {} surface vertices",
-                surfaces.len()
-            ));
-        }
+        let input = ContactInput {
+            fields: FieldsView::of(&ck.core.particles),
+            candidates: &tl.contact_list,
+            reference: &tl.reference,
+            deformation: &ck.deformation,
+        };
+        self.core
+            .contact
+            .restore_state(&ck.core.contact_state, &input)
+            .map_err(CheckpointError::Mismatch)?;
         self.core.restore(ck.core);
         let (core, tl) = (&self.core, &mut self.formulation);
-        if let BodyContact::Surface(model) = &mut tl.model {
-            model.surfaces = surfaces;
-        }
         tl.deformation = ck.deformation;
         tl.pk1_corrected = ck.pk1_corrected;
         tl.internal = ck.internal;

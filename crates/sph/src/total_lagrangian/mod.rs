@@ -10,15 +10,16 @@
 //!    St Venant-Kirchhoff `S = lambda tr(E) I + 2 mu E`, `P = F S`; the particles keep the Cauchy stress
 //!    `sigma = P F^T / J` and `rho = rho0 / J`,
 //! 3. forces: `m_i a_i = sum_j V0_i V0_j (P_i B0_i^T + P_j B0_j^T) g_ij` + artificial viscosity
-//!    ([`forces`]) + hourglass control with a potential ([`hourglass`]) + penalty contact with other bodies ([`crate::equations::penalty`]); `v += dt/2 a`.
+//!    ([`forces`]) + hourglass control with a potential ([`hourglass`]) + the core's contact model ([`crate::contact`]); `v += dt/2 a`.
 //!
 //! With a conservative force (stress, hourglass control and contact without damping) the energy oscillates
 //! about its initial value instead of drifting. Time step: `min(cfl h / (c_p + |v|max), cfl sqrt(h / |a|max))`
 //! ([`crate::timestep::TimeStepControl`]) and, with more than one body, the contact model's stable step
 //! ([`crate::contact::ContactModel::stable_time_step`]).
 //!
-//! The TL solver has no interaction between bodies besides its contact model ([`crate::contact`]): the
-//! particle-pair penalty contact or the surface contact.
+//! The TL solver has no interaction between bodies besides the core's contact model ([`crate::contact`]): the
+//! particle-pair penalty contact, the surface contact or none. The kernel-radius contact, which acts through the
+//! updated-Lagrangian pair sums, is refused.
 
 pub mod access;
 pub mod checkpoint;
@@ -30,26 +31,24 @@ pub mod reference;
 pub mod settings;
 mod static_contact;
 
-use crate::contact::{
-    BodyContact, ContactInput, ContactModel, PenaltyContact, SurfaceContactModel,
-};
+use crate::contact::ReferenceGeometry;
 use crate::core::{Core, Formulation, SphSolver};
-use crate::equations::surface_contact::SurfaceContact;
 use crate::error::SphError;
 use crate::integrator;
 use crate::kernel::Kernel;
 use crate::math::{Matrix, Real, Vector};
-use crate::motion::build_hubs;
+use crate::motion::{build_hubs, Hub, HubSetup};
 use crate::neighbours::NeighbourList;
-use crate::setup::{set_up, surface_state, BodyInfo, BodySetup, Setup, SolverSettings};
+use crate::setup::{set_up, surface_state, BodySetup, Setup, SolverSettings};
 use crate::timestep::TimeStepControl;
 use deformation::{deformation_gradient_of, st_venant_kirchhoff, svk_energy_density};
 use forces::{internal_accelerations, ForceMatrices, TlForceInputs, TlForceSettings};
 use hourglass::{corrected_gradient_sums, HourglassInputs, HourglassMoments};
 use rayon::prelude::*;
 use reference::{reference_corrections, ReferencePairs};
-use settings::{check_tl_settings, mapped_chains};
-pub use settings::{TlContact, TlSettings, DEFAULT_HOURGLASS};
+use settings::check_tl_settings;
+pub use settings::{TlSettings, DEFAULT_HOURGLASS};
+use std::marker::PhantomData;
 
 /// The total-Lagrangian SPH solver for dimension `D` and kernel `K`.
 ///
@@ -86,14 +85,11 @@ pub struct TotalLagrangian<K, const D: usize> {
     force_matrices: ForceMatrices<D>,
     internal: Vec<Vector<D>>,
     contact: Vec<Vector<D>>,
-    /// The contact between bodies, from [`TlSettings::contact`].
-    model: BodyContact<K, D>,
-    /// More than one body: the contact is evaluated.
-    multi_body: bool,
     /// The candidate pairs of the particle-pair contact, and the positions at their search.
     contact_list: NeighbourList,
     list_positions: Vec<Vector<D>>,
     rebuilds: u64,
+    kernel: PhantomData<K>,
 }
 
 impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
@@ -106,151 +102,73 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         tl: TlSettings,
     ) -> Result<Self, SphError> {
         check_tl_settings(&tl)?;
-        let chains: Vec<_> = bodies.iter().map(|b| b.contact_surface.clone()).collect();
+        let surfaces: Vec<_> = bodies.iter().map(|b| b.contact_surface.clone()).collect();
         let hub_setups: Vec<_> = bodies.iter().map(|b| b.hub.clone()).collect();
         let body_sizes: Vec<usize> = bodies.iter().map(|b| b.positions.len()).collect();
-        let dx = settings.spacing;
-        let given_spacing: Vec<Real> = bodies
-            .iter()
-            .flat_map(|b| match b.particle_spacings.is_empty() {
-                true => vec![dx; b.positions.len()],
-                false => b.particle_spacings.clone(),
-            })
+        let given_spacing = given_spacings(&settings, &bodies);
+        let mut setup = set_up::<K, D>(settings, &bodies)?;
+        initial_surface_layer::<K, D>(&mut setup);
+        let reference = setup.particles.position.clone();
+        let volume0: Vec<Real> = (0..setup.particles.len())
+            .map(|i| setup.particles.volume(i))
             .collect();
-        let graded = given_spacing.iter().any(|&s| s != dx);
-        if graded && bodies.len() > 1 && matches!(tl.contact, TlContact::Penalty(_)) {
-            return Err(SphError::InvalidSetup(
-                "graded particles need the surface contact between bodies (the particle-pair penalty contact \
-                 has one spacing)"
-                    .into(),
-            ));
-        }
-        let Setup {
-            settings,
-            radii,
-            bodies,
-            sound_speed,
-            mut particles,
-            mut clock,
-            given_surface,
-        } = set_up::<K, D>(settings, &bodies)?;
-        // The surface layer (depths and normals, which the particle-pair penalty contact reads), from a list of
-        // the radius the updated-Lagrangian set-up uses.
-        let list = NeighbourList::build(
-            &particles.position,
-            radii.max_support::<K>() + settings.neighbour_skin * settings.spacing,
-        );
-        surface_state::<K, D>(
-            &mut particles,
-            &list,
-            &radii,
-            settings.spacing,
-            &given_surface,
-        );
-        drop(list);
-        let n = particles.len();
-        let reference = particles.position.clone();
-        let volume0: Vec<Real> = (0..n).map(|i| particles.volume(i)).collect();
-        let spacing: Vec<Real> = particles
+        let spacing: Vec<Real> = setup
+            .particles
             .original_index
             .iter()
             .map(|&o| given_spacing[o as usize])
             .collect();
+        let (dx, h) = (setup.settings.spacing, setup.radii.h);
         let smoothing: Vec<Real> = spacing
             .iter()
-            .map(|&s| if s == dx { radii.h } else { radii.h * s / dx })
+            .map(|&s| if s == dx { h } else { h * s / dx })
             .collect();
-        let smoothing_min = smoothing.iter().cloned().fold(radii.h, Real::min);
-        if graded {
-            clock = TimeStepControl::new(settings.cfl, smoothing_min);
-            clock.set_floor_from(sound_speed.iter().cloned().fold(0.0, Real::max));
+        let smoothing_min = smoothing.iter().cloned().fold(h, Real::min);
+        if spacing.iter().any(|&s| s != dx) {
+            setup.clock = TimeStepControl::new(setup.settings.cfl, smoothing_min);
+            setup
+                .clock
+                .set_floor_from(setup.sound_speed.iter().cloned().fold(0.0, Real::max));
         }
-        let pairs = ReferencePairs::build::<K>(&reference, &particles.body, &volume0, &smoothing);
+        let pairs =
+            ReferencePairs::build::<K>(&reference, &setup.particles.body, &volume0, &smoothing);
         let correction = reference_corrections(&reference, &volume0, &pairs);
         let gradient_sum = corrected_gradient_sums(&volume0, &pairs, &correction);
-        let consistency = if graded {
+        let consistency = match smoothing_min < h {
             // The flags given; the lattice-based detection does not hold for graded particles (the correction
             // finds the rest by its kernel-gradient indicator).
-            let on_surface: Vec<bool> = given_surface.iter().map(|g| g.unwrap_or(false)).collect();
-            consistency::consistency_vectors(&volume0, &smoothing, &pairs, &correction, &on_surface)
-        } else {
-            Vec::new()
-        };
-        let modulus = |b: &BodyInfo| b.material.density * b.sound_speed * b.sound_speed;
-        let contact = match tl.contact {
-            TlContact::Penalty(p) => {
-                TlContact::Penalty(p.with_modulus_of(bodies.iter().map(modulus)))
+            true => {
+                let on_surface: Vec<bool> = setup
+                    .given_surface
+                    .iter()
+                    .map(|g| g.unwrap_or(false))
+                    .collect();
+                consistency::consistency_vectors(
+                    &volume0,
+                    &smoothing,
+                    &pairs,
+                    &correction,
+                    &on_surface,
+                )
             }
-            TlContact::Surface(s) => TlContact::Surface(
-                s.with_bodies(bodies.iter().map(|b| (modulus(b), b.material.density))),
-            ),
+            false => Vec::new(),
         };
-        let tl = TlSettings { contact, ..tl };
-        let multi_body = bodies.len() > 1;
-        let model = match contact {
-            TlContact::Penalty(p) => BodyContact::Penalty(PenaltyContact::new(p, settings.spacing)),
-            TlContact::Surface(s) => BodyContact::Surface(Box::new(SurfaceContactModel {
-                settings: s,
-                surfaces: match multi_body {
-                    true => {
-                        let chains = mapped_chains(&chains, &body_sizes, &particles, &bodies)?;
-                        // The weights of F_p d on the displacements (see the surface contact's module
-                        // documentation).
-                        let carriers = |p: usize, d: &Vector<D>| {
-                            let bd = correction[p] * d;
-                            let mut w: Vec<(u32, Real)> = pairs
-                                .of(p)
-                                .iter()
-                                .map(|q| (q.j, volume0[q.j as usize] * q.grad_w.dot(&bd)))
-                                .collect();
-                            let own = 1.0 - w.iter().map(|x| x.1).sum::<Real>();
-                            w.push((p as u32, own));
-                            w
-                        };
-                        SurfaceContact::new(&chains, &reference, &spacing, carriers)
-                    }
-                    false => SurfaceContact::default(),
-                },
-            })),
-        };
-        let contact_dt = match multi_body {
-            true => model.stable_time_step(&particles.mass, settings.cfl),
-            false => Real::INFINITY,
-        };
-        let offsets: Vec<usize> = body_sizes
-            .iter()
-            .scan(0, |total, &n| {
-                let first = *total;
-                *total += n;
-                Some(first)
-            })
-            .collect();
-        let local_index: Vec<usize> = (0..n)
-            .map(|i| particles.original_index[i] as usize - offsets[particles.body[i] as usize])
-            .collect();
-        let hubs = build_hubs(
-            &hub_setups.iter().map(|h| h.as_ref()).collect::<Vec<_>>(),
-            &particles.body,
-            &local_index,
-            &reference,
-            &particles.mass,
-        );
-        let hourglass_stiffness = bodies
+        let hubs = build_tl_hubs(&hub_setups, &body_sizes, &setup, &reference);
+        let hourglass_stiffness = setup
+            .bodies
             .iter()
             .map(|b| tl.hourglass * b.material.youngs_modulus)
             .collect();
-        let core = Core {
-            settings,
-            radii,
-            bodies,
-            sound_speed,
-            particles,
-            clock,
-            contact_dt,
-            hubs,
-            time: 0.0,
-            step: 0,
+        // The weights of F_p d on the displacements (see the surface contact's module documentation).
+        let carriers =
+            |p: usize, d: &Vector<D>| displacement_carriers(p, d, &pairs, &correction, &volume0);
+        let geometry = ReferenceGeometry {
+            positions: &reference,
+            spacing: &spacing,
+            carriers: &carriers,
         };
+        let core = Core::new(setup, &surfaces, &body_sizes, Some(geometry), hubs)?;
+        let n = core.particles.len();
         let formulation = TotalLagrangian {
             tl,
             hourglass_stiffness,
@@ -258,7 +176,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             volume0,
             smoothing,
             smoothing_min,
-            graded: smoothing_min < radii.h,
+            graded: smoothing_min < core.radii.h,
             consistency,
             pairs,
             correction,
@@ -269,17 +187,93 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             force_matrices: ForceMatrices::default(),
             internal: vec![Vector::<D>::zeros(); n],
             contact: vec![Vector::<D>::zeros(); n],
-            model,
-            multi_body,
             contact_list: NeighbourList::default(),
             list_positions: Vec::new(),
             rebuilds: 0,
+            kernel: PhantomData,
         };
         let mut solver = SphSolver { core, formulation };
         solver.core.place_hubs();
         solver.refresh();
         Ok(solver)
     }
+}
+
+/// The spacing of every particle, given order: the bodies' own where graded, the settings' otherwise.
+fn given_spacings<const D: usize>(settings: &SolverSettings, bodies: &[BodySetup<D>]) -> Vec<Real> {
+    let dx = settings.spacing;
+    bodies
+        .iter()
+        .flat_map(|b| match b.particle_spacings.is_empty() {
+            true => vec![dx; b.positions.len()],
+            false => b.particle_spacings.clone(),
+        })
+        .collect()
+}
+
+/// The surface layer of the initial configuration (depths and normals, which the particle-pair penalty
+/// contact reads), from a list of the radius the updated-Lagrangian set-up uses.
+fn initial_surface_layer<K: Kernel, const D: usize>(setup: &mut Setup<D>) {
+    let (settings, radii) = (&setup.settings, &setup.radii);
+    let list = NeighbourList::build(
+        &setup.particles.position,
+        radii.max_support::<K>() + settings.neighbour_skin * settings.spacing,
+    );
+    surface_state::<K, D>(
+        &mut setup.particles,
+        &list,
+        radii,
+        settings.spacing,
+        &setup.given_surface,
+    );
+}
+
+/// The rigid hubs of the bodies that have one, on the particles in solver order.
+fn build_tl_hubs<const D: usize>(
+    hub_setups: &[Option<HubSetup<D>>],
+    body_sizes: &[usize],
+    setup: &Setup<D>,
+    reference: &[Vector<D>],
+) -> Vec<Hub<D>> {
+    let p = &setup.particles;
+    let offsets: Vec<usize> = body_sizes
+        .iter()
+        .scan(0, |total, &n| {
+            let first = *total;
+            *total += n;
+            Some(first)
+        })
+        .collect();
+    let local_index: Vec<usize> = (0..p.len())
+        .map(|i| p.original_index[i] as usize - offsets[p.body[i] as usize])
+        .collect();
+    build_hubs(
+        &hub_setups.iter().map(|h| h.as_ref()).collect::<Vec<_>>(),
+        &p.body,
+        &local_index,
+        reference,
+        &p.mass,
+    )
+}
+
+/// The particles and weights that carry the point `X_p + d`: `F_p d` in terms of the displacements,
+/// `sum_j V0_j (u_j - u_p) (g_pj . B0_p d)`, plus the particle's own weight, so that the weights sum to 1.
+fn displacement_carriers<const D: usize>(
+    p: usize,
+    d: &Vector<D>,
+    pairs: &ReferencePairs<D>,
+    correction: &[Matrix<D>],
+    volume0: &[Real],
+) -> Vec<(u32, Real)> {
+    let bd = correction[p] * d;
+    let mut w: Vec<(u32, Real)> = pairs
+        .of(p)
+        .iter()
+        .map(|q| (q.j, volume0[q.j as usize] * q.grad_w.dot(&bd)))
+        .collect();
+    let own = 1.0 - w.iter().map(|x| x.1).sum::<Real>();
+    w.push((p as u32, own));
+    w
 }
 
 impl<K: Kernel, const D: usize> Formulation<D> for TotalLagrangian<K, D> {
@@ -305,7 +299,7 @@ impl<K: Kernel, const D: usize> Formulation<D> for TotalLagrangian<K, D> {
         }
         self.stage_deformation(core);
         self.stage_accelerations(core, dt);
-        match self.model.passed_through() {
+        match core.contact.passed_through() {
             Some((depth, particle)) => Err(SphError::SurfacePassedThrough {
                 depth,
                 site: core.site(particle),
@@ -336,28 +330,13 @@ impl<K: Kernel, const D: usize> Formulation<D> for TotalLagrangian<K, D> {
     fn stabilisation_energy(&self, core: &Core<D>) -> Real {
         self.hourglass_energy_per_body(core).iter().sum()
     }
-
-    fn in_contact(&self, _core: &Core<D>) -> Vec<bool> {
-        self.model.in_contact(&self.contact)
-    }
-
-    fn max_contact_pressure(&self, core: &Core<D>) -> Real {
-        self.model.max_pressure(&core.particles.mass, &self.contact)
-    }
-
-    fn surface_penetration(&self) -> Option<(Real, usize)> {
-        self.model.surface_penetration()
-    }
 }
 
 impl<K: Kernel, const D: usize> TotalLagrangian<K, D> {
     /// The contact's search radius plus the skin, when the particle-pair contact is on (more than one body).
     fn pair_contact_radius(&self, core: &Core<D>) -> Option<Real> {
         let skin = core.settings.neighbour_skin * core.settings.spacing;
-        match self.multi_body {
-            true => self.model.search_radius().map(|r| r + skin),
-            false => None,
-        }
+        core.contact.search_radius().map(|r| r + skin)
     }
 
     fn needs_rebuild(&self, core: &Core<D>) -> bool {
@@ -405,7 +384,7 @@ impl<K: Kernel, const D: usize> TotalLagrangian<K, D> {
 
     /// Internal and contact accelerations; `dt` is the step just taken (0 at set-up), over which the surface
     /// contact's friction measures the slip.
-    fn stage_accelerations(&mut self, core: &Core<D>, dt: Real) {
+    fn stage_accelerations(&mut self, core: &mut Core<D>, dt: Real) {
         let mut moments = std::mem::take(&mut self.hourglass_moments);
         self.evaluate_hourglass_moments(core, &mut moments);
         let p = &core.particles;
@@ -434,14 +413,14 @@ impl<K: Kernel, const D: usize> TotalLagrangian<K, D> {
             &mut self.internal,
         );
         self.hourglass_moments = moments;
-        if self.multi_body {
-            let input = ContactInput {
-                fields: core.fields(),
-                candidates: &self.contact_list,
-                reference: &self.reference,
-                deformation: &self.deformation,
-            };
-            self.model.accelerations(&input, dt, &mut self.contact);
+        if core.contact.exerts_forces() {
+            core.contact_accelerations(
+                &self.contact_list,
+                &self.reference,
+                &self.deformation,
+                dt,
+                &mut self.contact,
+            );
         }
     }
 

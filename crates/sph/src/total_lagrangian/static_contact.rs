@@ -12,7 +12,7 @@
 //! `tests/surface_contact.rs` against full evaluations.
 
 use super::TotalLagrangianSolver;
-use crate::contact::{ContactInput, ContactModel};
+use crate::contact::ContactInput;
 use crate::equations::FieldsView;
 use crate::kernel::Kernel;
 use crate::math::Vector;
@@ -27,7 +27,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         assert_eq!(positions.len(), core.particles.len());
         assert_eq!(out.len(), core.particles.len());
         out.fill(Vector::<D>::zeros());
-        if !tl.multi_body {
+        if !core.contact.exerts_forces() {
             return;
         }
         let at_rest = vec![Vector::<D>::zeros(); positions.len()];
@@ -41,8 +41,6 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             reference: &tl.reference,
             deformation: &tl.deformation,
         };
-        // A copy of the model: the trial evaluation must not change the contact's state (its friction slips).
-        let mut model = tl.model.clone();
-        model.accelerations(&input, 0.0, out);
+        core.contact.trial_accelerations(&input, out);
     }
 }
