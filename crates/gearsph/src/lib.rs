@@ -19,6 +19,7 @@ pub mod provenance;
 pub mod record;
 pub mod report;
 pub mod run;
+pub mod solver_choice;
 pub mod surfaces;
 pub mod vtk;
 

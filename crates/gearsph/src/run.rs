@@ -1,8 +1,7 @@
 //! The run loop: builds the model, steps the solver, has the outputs recorded ([`crate::record`]) and written,
 //! and writes checkpoints, the summary and the figures (docs/architecture.md, "Outputs").
 
-use crate::case::choices::CaseChoice;
-use crate::case::{Case, Dimension, FormulationChoice, KernelChoice};
+use crate::case::Case;
 use crate::checkpoint as ckpt;
 use crate::failure::{
     interpenetration, solver_failure, surface_interpenetration, Failure, INTERPENETRATION_SPACINGS,
@@ -13,14 +12,12 @@ use crate::output::{prepare_dir, profile_file_name, write_atomic, Table, CHECKPO
 use crate::probes::{self, Probe};
 use crate::provenance::{unix_seconds, utc_string, write_case_toml, Provenance, Segment};
 use crate::record::{history_columns, pad3, probe_columns, Peak, Recorder, RunState};
+pub use crate::solver_choice::RunSolver;
+use crate::solver_choice::{with_solver, WithSolver};
 use crate::{AppError, AppResult};
 use serde_json::json;
-use sph::checkpoint::{CheckpointError, SolverCheckpoint};
 use sph::diagnostics::{contact_width, min_interbody_distance};
-use sph::particles::Particles;
-use sph::total_lagrangian::checkpoint::TlCheckpoint;
-use sph::total_lagrangian::TotalLagrangianSolver;
-use sph::{CubicSpline, Kernel, Simulation, SphError, UpdatedLagrangianSolver, WendlandC2};
+use sph::{Kernel, Simulation};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -136,142 +133,44 @@ pub fn resume_case(
     dispatch(case, opts, control, Some(checkpoint))
 }
 
-/// Dimension, kernel and formulation are chosen here, once.
+/// Runs, or resumes from `checkpoint`, with the solver the case chooses ([`with_solver`]).
 fn dispatch(
     case: &Case,
     opts: &RunOptions,
     control: &RunControl,
     checkpoint: Option<&[u8]>,
 ) -> AppResult<RunResult> {
-    match (case.domain.dimension, case.discretization.kernel) {
-        (Dimension::Two, KernelChoice::CubicSpline) => {
-            run_formulation::<CubicSpline, 2>(case, opts, control, checkpoint)
-        }
-        (Dimension::Two, KernelChoice::WendlandC2) => {
-            run_formulation::<WendlandC2, 2>(case, opts, control, checkpoint)
-        }
-        (Dimension::Three, KernelChoice::CubicSpline) => {
-            run_formulation::<CubicSpline, 3>(case, opts, control, checkpoint)
-        }
-        (Dimension::Three, KernelChoice::WendlandC2) => {
-            run_formulation::<WendlandC2, 3>(case, opts, control, checkpoint)
+    struct Run<'a> {
+        case: &'a Case,
+        opts: &'a RunOptions,
+        control: &'a RunControl,
+        checkpoint: Option<&'a [u8]>,
+    }
+    impl WithSolver for Run<'_> {
+        type Output = RunResult;
+        fn with<S: RunSolver<D>, const D: usize>(self) -> AppResult<RunResult> {
+            run_model::<S, D>(self.case, self.opts, self.control, self.checkpoint)
         }
     }
-}
-
-fn run_formulation<K: Kernel, const D: usize>(
-    case: &Case,
-    opts: &RunOptions,
-    control: &RunControl,
-    checkpoint: Option<&[u8]>,
-) -> AppResult<RunResult> {
-    match case.solver.formulation {
-        FormulationChoice::UpdatedLagrangian => {
-            run_model::<UpdatedLagrangianSolver<K, D>, D>(case, opts, control, checkpoint)
-        }
-        FormulationChoice::TotalLagrangian => {
-            run_model::<TotalLagrangianSolver<K, D>, D>(case, opts, control, checkpoint)
-        }
-    }
+    let run = Run {
+        case,
+        opts,
+        control,
+        checkpoint,
+    };
+    with_solver(case, run)
 }
 
 /// A short description of a model and its cost, for `gearsph check`.
 pub fn describe_case(case: &Case) -> AppResult<String> {
-    match (case.domain.dimension, case.discretization.kernel) {
-        (Dimension::Two, KernelChoice::CubicSpline) => describe_formulation::<CubicSpline, 2>(case),
-        (Dimension::Two, KernelChoice::WendlandC2) => describe_formulation::<WendlandC2, 2>(case),
-        (Dimension::Three, KernelChoice::CubicSpline) => {
-            describe_formulation::<CubicSpline, 3>(case)
+    struct Describe<'a>(&'a Case);
+    impl WithSolver for Describe<'_> {
+        type Output = String;
+        fn with<S: RunSolver<D>, const D: usize>(self) -> AppResult<String> {
+            describe::<S, D>(self.0)
         }
-        (Dimension::Three, KernelChoice::WendlandC2) => describe_formulation::<WendlandC2, 3>(case),
     }
-}
-
-fn describe_formulation<K: Kernel, const D: usize>(case: &Case) -> AppResult<String> {
-    match case.solver.formulation {
-        FormulationChoice::UpdatedLagrangian => describe::<UpdatedLagrangianSolver<K, D>, D>(case),
-        FormulationChoice::TotalLagrangian => describe::<TotalLagrangianSolver<K, D>, D>(case),
-    }
-}
-
-/// What the run loop needs of a solver besides [`Simulation`]: building it from a model, its complete state
-/// (checkpoints, resume, recomputing the last good state after a failure) and the particles, for injected
-/// faults. Implemented by the updated-Lagrangian [`UpdatedLagrangianSolver`] and the [`TotalLagrangianSolver`].
-pub trait RunSolver<const D: usize>: Simulation<D> + Sized {
-    /// The solver's complete state at a step boundary.
-    type State: Clone;
-    /// The formulation (`solver.formulation`).
-    const FORMULATION: FormulationChoice;
-    /// The solver for `model`.
-    fn build(model: &Model<D>) -> Result<Self, SphError>;
-    /// The state at the current step boundary.
-    fn save(&self) -> Self::State;
-    /// The step count of a saved state.
-    fn saved_step(state: &Self::State) -> u64;
-    /// Puts the solver into a saved state (of a solver built from the same model).
-    fn load(&mut self, state: Self::State) -> Result<(), CheckpointError>;
-    /// A saved state in the solver's byte format.
-    fn state_to_bytes(state: &Self::State) -> Vec<u8>;
-    /// Reads a saved state written by [`RunSolver::state_to_bytes`].
-    fn state_from_bytes(bytes: &[u8]) -> Result<Self::State, CheckpointError>;
-    /// Mutable access to the particles (fault injection).
-    fn particles_mut(&mut self) -> &mut Particles<D>;
-}
-
-impl<K: Kernel, const D: usize> RunSolver<D> for UpdatedLagrangianSolver<K, D> {
-    type State = SolverCheckpoint<D>;
-    const FORMULATION: FormulationChoice = FormulationChoice::UpdatedLagrangian;
-    fn build(model: &Model<D>) -> Result<Self, SphError> {
-        UpdatedLagrangianSolver::new(model.settings.clone(), model.bodies.clone())
-    }
-    fn save(&self) -> Self::State {
-        self.checkpoint()
-    }
-    fn saved_step(state: &Self::State) -> u64 {
-        state.core.step
-    }
-    fn load(&mut self, state: Self::State) -> Result<(), CheckpointError> {
-        self.restore(state)
-    }
-    fn state_to_bytes(state: &Self::State) -> Vec<u8> {
-        state.to_bytes()
-    }
-    fn state_from_bytes(bytes: &[u8]) -> Result<Self::State, CheckpointError> {
-        SolverCheckpoint::from_bytes(bytes)
-    }
-    fn particles_mut(&mut self) -> &mut Particles<D> {
-        UpdatedLagrangianSolver::particles_mut(self)
-    }
-}
-
-impl<K: Kernel, const D: usize> RunSolver<D> for TotalLagrangianSolver<K, D> {
-    type State = TlCheckpoint<D>;
-    const FORMULATION: FormulationChoice = FormulationChoice::TotalLagrangian;
-    fn build(model: &Model<D>) -> Result<Self, SphError> {
-        TotalLagrangianSolver::new(
-            model.settings.clone(),
-            model.bodies.clone(),
-            model.total_lagrangian.unwrap_or_default(),
-        )
-    }
-    fn save(&self) -> Self::State {
-        self.checkpoint()
-    }
-    fn saved_step(state: &Self::State) -> u64 {
-        state.core.step
-    }
-    fn load(&mut self, state: Self::State) -> Result<(), CheckpointError> {
-        self.restore(state)
-    }
-    fn state_to_bytes(state: &Self::State) -> Vec<u8> {
-        state.to_bytes()
-    }
-    fn state_from_bytes(bytes: &[u8]) -> Result<Self::State, CheckpointError> {
-        TlCheckpoint::from_bytes(bytes)
-    }
-    fn particles_mut(&mut self) -> &mut Particles<D> {
-        TotalLagrangianSolver::particles_mut(self)
-    }
+    with_solver(case, Describe(case))
 }
 
 /// The case-file name of the contact between bodies (`solver.contact`).
@@ -307,7 +206,7 @@ fn describe<S: RunSolver<D>, const D: usize>(case: &Case) -> AppResult<String> {
     ));
     s.push_str(&format!(
         "formulation: {}, contact: {}\n",
-        S::FORMULATION.name(),
+        S::FORMULATION_NAME,
         contact_name(case)
     ));
     for (b, setup) in model.bodies.iter().enumerate() {
@@ -676,7 +575,7 @@ fn run_model<S: RunSolver<D>, const D: usize>(
         "dimension": D,
         "kernel": kernel_name,
         "scheme": case.solver.scheme.name(),
-        "formulation": S::FORMULATION.name(),
+        "formulation": S::FORMULATION_NAME,
         "contact": contact_name(case),
         "spacing_m": case.discretization.spacing,
         "particles": n,

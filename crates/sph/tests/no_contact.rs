@@ -70,7 +70,10 @@ fn passes_through(mut s: impl Simulation<2>) {
         .filter(|&i| p.body[i] == 1)
         .map(|i| p.position[i][0])
         .fold(f64::INFINITY, f64::min);
-    assert!(right_edge_left - left_edge_right > overlap - DX, "{right_edge_left} {left_edge_right}");
+    assert!(
+        right_edge_left - left_edge_right > overlap - DX,
+        "{right_edge_left} {left_edge_right}"
+    );
 }
 
 #[test]
@@ -91,8 +94,9 @@ fn blocks_pass_through_each_other_in_the_total_lagrangian_formulation() {
 fn with_a_contact_the_same_blocks_exchange_momentum() {
     let mut settings = settings();
     settings.contact = Contact::new(sph::equations::penalty::PenaltySettings::default());
-    let mut s = TotalLagrangianSolver::<CubicSpline, 2>::new(settings, blocks(), TlSettings::default())
-        .unwrap();
+    let mut s =
+        TotalLagrangianSolver::<CubicSpline, 2>::new(settings, blocks(), TlSettings::default())
+            .unwrap();
     let before = momenta(&s);
     for _ in 0..200 {
         s.step().unwrap();

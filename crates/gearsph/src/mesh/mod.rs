@@ -16,9 +16,10 @@ pub mod statics;
 use crate::case::{AxisSpec, Case, ContactPointChoice, DrivenFixed, TeethModelled};
 use crate::gear_stress::{fillet_storage, root_stress};
 use crate::model::{self, GearModel};
+use crate::solver_choice::{with_kernel, WithKernel};
 use crate::{AppError, AppResult};
 use sph::total_lagrangian::TotalLagrangianSolver;
-use sph::{CubicSpline, Kernel, WendlandC2};
+use sph::Kernel;
 use statics::{StaticCost, StaticProblem, TangentMode};
 
 /// The relative load error at which a position is accepted.
@@ -144,10 +145,14 @@ fn check_case(case: &Case) -> AppResult<()> {
 /// Runs the analysis.
 pub fn run_mesh(case: &Case, opts: &MeshOptions) -> AppResult<MeshResult> {
     check_case(case)?;
-    match case.discretization.kernel {
-        crate::case::KernelChoice::CubicSpline => run_with::<CubicSpline>(case, opts),
-        crate::case::KernelChoice::WendlandC2 => run_with::<WendlandC2>(case, opts),
+    struct Mesh<'a>(&'a Case, &'a MeshOptions);
+    impl WithKernel for Mesh<'_> {
+        type Output = MeshResult;
+        fn with<K: Kernel>(self) -> AppResult<MeshResult> {
+            run_with::<K>(self.0, self.1)
+        }
     }
+    with_kernel(case, Mesh(case, opts))
 }
 
 fn run_with<K: Kernel>(case: &Case, opts: &MeshOptions) -> AppResult<MeshResult> {
