@@ -84,6 +84,7 @@ impl<const D: usize> Core<D> {
                     particles: &setup.particles,
                     surfaces,
                     body_sizes,
+                    graded: setup.graded,
                     reference,
                 };
                 build_contact(setup.settings.contact.spec(), &ctx)?

@@ -175,6 +175,10 @@ pub(crate) struct Setup<const D: usize> {
     pub clock: TimeStepControl,
     /// The surface flag given for each particle (cell order), if any.
     pub given_surface: Vec<Option<bool>>,
+    /// The spacing of each particle (cell order), m: its body's where given, the settings' otherwise.
+    pub spacing: Vec<Real>,
+    /// Some particle's spacing differs from the settings' (a graded model): decided here, once.
+    pub graded: bool,
 }
 
 /// Checks the settings and bodies and builds the particles; particles are reordered by cell for memory locality
@@ -262,6 +266,16 @@ pub(crate) fn set_up<K: Kernel, const D: usize>(
     particles.permute(&order);
     let given_surface: Vec<Option<bool>> =
         order.iter().map(|&k| given_surface[k as usize]).collect();
+    let dx = settings.spacing;
+    let given_spacing: Vec<Real> = bodies
+        .iter()
+        .flat_map(|b| match b.particle_spacings.is_empty() {
+            true => vec![dx; b.positions.len()],
+            false => b.particle_spacings.clone(),
+        })
+        .collect();
+    let spacing: Vec<Real> = order.iter().map(|&k| given_spacing[k as usize]).collect();
+    let graded = spacing.iter().any(|&s| s != dx);
     let sound_speed = infos.iter().map(|b| b.sound_speed).collect();
     let mut clock = TimeStepControl::new(settings.cfl, radii.h);
     clock.set_floor_from(infos.iter().map(|b| b.sound_speed).fold(0.0, Real::max));
@@ -273,6 +287,8 @@ pub(crate) fn set_up<K: Kernel, const D: usize>(
         particles,
         clock,
         given_surface,
+        spacing,
+        graded,
     })
 }
 

@@ -1,7 +1,6 @@
 //! What the application reads from a running simulation, whatever its formulation ([`Simulation`]); the
 //! solver core ([`crate::core::SphSolver`]) implements it once for every formulation.
 
-use crate::equations::constitutive::invariants;
 use crate::equations::pair::KernelRadii;
 use crate::error::SphError;
 use crate::kernel::Kernel;
@@ -37,36 +36,19 @@ pub trait Simulation<const D: usize> {
     fn nominal_dt(&self) -> Real;
     /// Which particles felt a force from another body in the last step.
     fn in_contact(&self) -> Vec<bool>;
-    /// Strain energy of each body as the formulation defines it, J (J/m in 2D). By default the linear elastic
-    /// `sum_i V_i w(sigma_i)` of the particles' stresses (the updated-Lagrangian formulation's Hooke law); the
-    /// total-Lagrangian formulation gives its St Venant-Kirchhoff energy `sum_i V0_i w(F_i)`.
-    fn strain_energies(&self) -> Vec<Real> {
-        let p = self.particles();
-        let mut out = vec![0.0; self.bodies().len()];
-        for i in 0..p.len() {
-            let b = p.body[i] as usize;
-            let (ss, tr) = invariants(&p.stress[i], p.stress_zz[i]);
-            out[b] += p.volume(i) * self.bodies()[b].material.strain_energy_density(ss, tr);
-        }
-        out
-    }
+    /// Strain energy of each body as the formulation defines it, J (J/m in 2D): the linear elastic
+    /// `sum_i V_i w(sigma_i)` of the particles' stresses (the updated-Lagrangian formulation's Hooke law), or
+    /// the total-Lagrangian St Venant-Kirchhoff energy `sum_i V0_i w(F_i)`.
+    fn strain_energies(&self) -> Vec<Real>;
     /// Energy held by a formulation's stabilisation (the total-Lagrangian hourglass control), J (J/m in 2D): part
     /// of the conserved total where the stabilisation has a potential; 0 for a formulation without one.
-    fn stabilisation_energy(&self) -> Real {
-        0.0
-    }
+    fn stabilisation_energy(&self) -> Real;
     /// Largest normal contact pressure of the last evaluation, Pa: the surface contact's traction, or for the
     /// particle contacts the largest contact force on one particle over dx^(D-1); 0 without contact.
-    fn max_contact_pressure(&self) -> Real {
-        0.0
-    }
+    fn max_contact_pressure(&self) -> Real;
     /// With a surface contact: the deepest penetration of one body's surface into another's in the last
     /// evaluation (m) and the particle carrying that surface point; `None` for contacts between particles.
-    fn surface_penetration(&self) -> Option<(Real, usize)> {
-        None
-    }
-    /// The rigid hubs on their axes ([`crate::motion`]); none by default.
-    fn hubs(&self) -> &[crate::motion::Hub<D>] {
-        &[]
-    }
+    fn surface_penetration(&self) -> Option<(Real, usize)>;
+    /// The rigid hubs on their axes ([`crate::motion`]).
+    fn hubs(&self) -> &[crate::motion::Hub<D>];
 }

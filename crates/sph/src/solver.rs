@@ -51,16 +51,6 @@ impl<K: Kernel, const D: usize> UpdatedLagrangianSolver<K, D> {
     /// Sets up a solver; particles are reordered by cell for memory locality (see
     /// [`crate::particles::Particles::original_index`]).
     pub fn new(settings: SolverSettings, bodies: Vec<BodySetup<D>>) -> Result<Self, SphError> {
-        if let Some(body) = bodies
-            .iter()
-            .find(|b| b.particle_spacings.iter().any(|&s| s != settings.spacing))
-        {
-            return Err(SphError::InvalidSetup(format!(
-                "body `{}` has graded particles (spacings other than {} m); the updated-Lagrangian solver \
-                 has one smoothing length: use the total-Lagrangian formulation",
-                body.name, settings.spacing
-            )));
-        }
         if let Some(body) = bodies.iter().find(|b| b.hub.is_some()) {
             return Err(SphError::InvalidSetup(format!(
                 "body `{}` has a rigid hub on an axis; hubs are coupled in the total-Lagrangian formulation only",
@@ -68,6 +58,13 @@ impl<K: Kernel, const D: usize> UpdatedLagrangianSolver<K, D> {
             )));
         }
         let setup = set_up::<K, D>(settings, &bodies)?;
+        if setup.graded {
+            return Err(SphError::InvalidSetup(format!(
+                "graded particles (spacings other than {} m); the updated-Lagrangian solver has one smoothing \
+                 length: use the total-Lagrangian formulation",
+                setup.settings.spacing
+            )));
+        }
         let given_surface = setup.given_surface.clone();
         let radii = setup.radii;
         let n = setup.particles.len();

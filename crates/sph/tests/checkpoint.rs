@@ -5,10 +5,11 @@ mod common;
 
 use common::{drifting_blocks, steel_body, DRIFT_DX};
 use sph::checkpoint::{CheckpointError, SolverCheckpoint};
+use sph::equations::penalty::PenaltySettings;
 use sph::particles::Particles;
 use sph::total_lagrangian::checkpoint::TlCheckpoint;
 use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
-use sph::{CubicSpline, SolverSettings, UpdatedLagrangianSolver, Vector};
+use sph::{Contact, CubicSpline, SolverSettings, UpdatedLagrangianSolver, Vector};
 
 type Ul = UpdatedLagrangianSolver<CubicSpline, 2>;
 type Tl = TotalLagrangianSolver<CubicSpline, 2>;
@@ -17,8 +18,13 @@ fn solver() -> Ul {
     UpdatedLagrangianSolver::new(SolverSettings::paper(DRIFT_DX), drifting_blocks()).unwrap()
 }
 
+/// The drifting blocks meeting through the particle-pair penalty contact.
 fn tl_solver_with(tl: TlSettings) -> Tl {
-    TotalLagrangianSolver::new(SolverSettings::paper(DRIFT_DX), drifting_blocks(), tl).unwrap()
+    let settings = SolverSettings {
+        contact: Contact::new(PenaltySettings::default()),
+        ..SolverSettings::paper(DRIFT_DX)
+    };
+    TotalLagrangianSolver::new(settings, drifting_blocks(), tl).unwrap()
 }
 
 fn tl_solver() -> Tl {
@@ -159,6 +165,20 @@ fn damaged_or_foreign_tl_checkpoints_are_refused() {
         Err(CheckpointError::Mismatch(_))
     ));
     assert_eq!(other.step_count(), 0);
+    // Another contact: the settings' contact is checked by its description.
+    let settings = SolverSettings {
+        contact: Contact::new(PenaltySettings {
+            damping: 0.5,
+            ..PenaltySettings::default()
+        }),
+        ..SolverSettings::paper(DRIFT_DX)
+    };
+    let mut other = Tl::new(settings, drifting_blocks(), TlSettings::default()).unwrap();
+    match other.restore(TlCheckpoint::from_bytes(&bytes).unwrap()) {
+        Err(CheckpointError::Mismatch(m)) => assert!(m.contains("contact"), "{m}"),
+        r => panic!("{r:?}"),
+    }
+    assert_eq!(other.step_count(), 0);
 }
 
 /// Format 2 (the hand-written byte format): the magic, the version as a little-endian u32, the dimension, ...
@@ -172,14 +192,16 @@ fn old_format(magic: &[u8; 8]) -> Vec<u8> {
 
 #[test]
 fn checkpoints_of_the_old_byte_format_are_refused_naming_the_format() {
-    // The updated-Lagrangian format is at version 4 (version 3 had no shared core state).
-    let expected = "format version 2, this build reads format version 4";
+    // The updated-Lagrangian format is at version 5 (version 3 had no shared core state, version 4 no contact
+    // model in it).
+    let expected = "format version 2, this build reads format version 5";
     match SolverCheckpoint::<2>::from_bytes(&old_format(b"SPHSTATE")) {
         Err(CheckpointError::Corrupt(m)) => assert!(m.contains(expected), "{m}"),
         other => panic!("{other:?}"),
     }
-    // The total-Lagrangian format is at version 5 (version 3 had no hubs, version 4 no shared core state).
-    let expected = "format version 2, this build reads format version 5";
+    // The total-Lagrangian format is at version 6 (version 3 had no hubs, version 4 no shared core state,
+    // version 5 the surface contact's state apart from the core's contact model).
+    let expected = "format version 2, this build reads format version 6";
     match TlCheckpoint::<2>::from_bytes(&old_format(b"SPHTLSTA")) {
         Err(CheckpointError::Corrupt(m)) => assert!(m.contains(expected), "{m}"),
         other => panic!("{other:?}"),

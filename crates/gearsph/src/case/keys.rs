@@ -5,7 +5,14 @@ pub(super) const SECTION_KEYS: &[(&str, &[&str])] = &[
     ("domain", &["dimension", "plane"]),
     (
         "discretization",
-        &["spacing", "smoothing_ratio", "kernel", "contact_radius"],
+        &[
+            "spacing",
+            "smoothing_ratio",
+            "kernel",
+            "contact_radius",
+            "surface_spacing",
+            "grading",
+        ],
     ),
     (
         "solver",

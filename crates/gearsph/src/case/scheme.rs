@@ -137,7 +137,8 @@ fn formulation_name(f: FormulationChoice) -> &'static str {
     super::choices::CaseChoice::name(f)
 }
 
-/// The problems of the case's combination of formulation, contact, dimension and particle model.
+/// The problems of the case's combination of formulation, contact, dimension and particle model (and of hubs,
+/// which only the total-Lagrangian formulation couples).
 pub(super) fn combination_problems(case: &Case) -> Vec<Problem> {
     let s = &case.solver;
     let row = s.contact.row();
@@ -186,6 +187,21 @@ pub(super) fn combination_problems(case: &Case) -> Vec<Problem> {
         .gear_pair
         .as_ref()
         .is_some_and(|g| g.surface_layers == 0 && !d.is_graded());
+    if let Some(g) = case.gear_pair.as_ref().filter(|g| g.has_axes()) {
+        if s.formulation != FormulationChoice::TotalLagrangian {
+            let (key, value) = match g.driven_axis() {
+                Some(_) => ("gear_pair.driven.fixed", "\"axis\""),
+                None => ("gear_pair.driver", "torque or inertia given"),
+            };
+            refuse(
+                key,
+                value,
+                "gears on their axes (rigid hubs) need solver.formulation = \"total_lagrangian\" \
+                 (solver.scheme = \"recommended\")"
+                    .into(),
+            );
+        }
+    }
     if row.fitted_gears && layers_missing {
         refuse(
             "gear_pair.surface_layers",

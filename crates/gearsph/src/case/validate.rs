@@ -134,7 +134,23 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
     let mut c = Checker {
         problems: Vec::new(),
     };
-    let dim = case.dimension();
+    discretization_ranges(c, case);
+    solver_ranges(c, case);
+    c.problems.extend(super::scheme::combination_problems(case));
+    graded_surfaces(c, case);
+    output_ranges(c, case);
+    materials(c, case);
+    if let Some(g) = &case.gear_pair {
+        gear_pair(c, g);
+        check_material(c, case, "gear_pair.material".to_string(), &g.material);
+    }
+    bodies(c, case, tainted);
+    probes(c, case);
+    c.problems
+}
+
+/// The ranges of `[discretization]`.
+fn discretization_ranges(c: &mut Checker, case: &Case) {
     let d = &case.discretization;
     c.positive("discretization.spacing", d.spacing, "m");
     c.require(
@@ -153,7 +169,10 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
             fmt(max_contact)
         ),
     );
+}
 
+/// The ranges of `[solver]`.
+fn solver_ranges(c: &mut Checker, case: &Case) {
     let s = &case.solver;
     c.positive("solver.end_time", s.end_time, "s");
     c.require(
@@ -208,9 +227,11 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
         s.friction,
         "Coulomb coefficient of the surface contact (solver.contact = \"surface\")",
     );
-    c.problems.extend(super::scheme::combination_problems(case));
-    graded_surfaces(&mut c, case);
+}
 
+/// The ranges of `[output]`.
+fn output_ranges(c: &mut Checker, case: &Case) {
+    let s = &case.solver;
     let o = &case.output;
     c.positive("output.snapshot_interval", o.snapshot_interval, "s");
     c.positive("output.history_interval", o.history_interval, "s");
@@ -235,7 +256,10 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
             "must not be empty; leave it out for out/<case stem>",
         ));
     }
+}
 
+/// The `[[material]]` tables.
+fn materials(c: &mut Checker, case: &Case) {
     for (i, m) in case.materials.iter().enumerate() {
         let key = format!("material[{}]", m.name);
         c.name(format!("{key}.name"), &m.name);
@@ -255,40 +279,25 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
             "in (0, 0.5)",
         );
     }
-    let material_names = || {
-        case.materials
+}
+
+/// That `name`, named at `key`, is a material of the case.
+fn check_material(c: &mut Checker, case: &Case, key: String, name: &str) {
+    if case.material(name).is_none() {
+        let defined = case
+            .materials
             .iter()
             .map(|m| quoted(&m.name))
             .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let check_material = |c: &mut Checker, key: String, name: &str| {
-        if case.material(name).is_none() {
-            let msg = format!(
-                "no such material; defined: {} (add a [[material]] table)",
-                material_names()
-            );
-            c.problems.push(Problem::with_value(key, quoted(name), msg));
-        }
-    };
-
-    if let Some(g) = &case.gear_pair {
-        gear_pair(&mut c, g);
-        if g.has_axes() && s.formulation != FormulationChoice::TotalLagrangian {
-            let (key, value) = match g.driven_axis() {
-                Some(_) => ("gear_pair.driven.fixed", "\"axis\"".to_string()),
-                None => ("gear_pair.driver", "torque or inertia given".to_string()),
-            };
-            c.problems.push(Problem::with_value(
-                key,
-                value,
-                "gears on their axes (rigid hubs) need solver.formulation = \"total_lagrangian\" \
-                 (solver.scheme = \"recommended\")",
-            ));
-        }
-        check_material(&mut c, "gear_pair.material".to_string(), &g.material);
+            .join(", ");
+        let msg = format!("no such material; defined: {defined} (add a [[material]] table)");
+        c.problems.push(Problem::with_value(key, quoted(name), msg));
     }
+}
 
+/// The `[[body]]` tables: names, materials, holds, shapes, resolution and overlaps.
+fn bodies(c: &mut Checker, case: &Case, tainted: &[bool]) {
+    let dim = case.dimension();
     let mut unusable: Vec<bool> = (0..case.bodies.len())
         .map(|i| tainted.get(i).copied().unwrap_or(false))
         .collect();
@@ -311,7 +320,7 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
                 msg,
             ));
         }
-        check_material(&mut c, format!("{key}.material"), &b.material);
+        check_material(c, case, format!("{key}.material"), &b.material);
         if let Some(f) = &b.fixed {
             c.point_order(&format!("{key}.fixed"), f.min, f.max, dim);
         }
@@ -322,12 +331,15 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
             continue;
         }
         let before = c.problems.len();
-        shape(&mut c, &key, &b.shape, dim);
+        shape(c, &key, &b.shape, dim);
         unusable[i] = c.problems.len() > before;
     }
-    resolution(&mut c, case, &unusable);
-    overlaps(&mut c, case, &unusable);
+    resolution(c, case, &unusable);
+    overlaps(c, case, &unusable);
+}
 
+/// The `[[probe]]` tables' names.
+fn probes(c: &mut Checker, case: &Case) {
     for (i, pr) in case.probes.iter().enumerate() {
         c.name(format!("probe[{i}].name"), &pr.name);
         if let Some(j) = case.probes[..i].iter().position(|o| o.name == pr.name) {
@@ -339,7 +351,6 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
             ));
         }
     }
-    c.problems
 }
 
 fn gear_pair(c: &mut Checker, g: &GearPairSpec) {

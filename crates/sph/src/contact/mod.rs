@@ -85,6 +85,8 @@ pub struct ContactContext<'a, const D: usize> {
     pub surfaces: &'a [Vec<SurfaceChain<D>>],
     /// The particle count of each body.
     pub body_sizes: &'a [usize],
+    /// The particles' spacings differ (a graded model).
+    pub graded: bool,
     /// The reference configuration, for the total-Lagrangian formulation; `None` for the updated-Lagrangian one.
     pub reference: Option<ReferenceGeometry<'a, D>>,
 }

@@ -26,14 +26,12 @@ impl BuildContact for PenaltySettings {
                 c.stiffness_scale, c.damping, c.distance, c.modulus
             )));
         }
-        if let Some(reference) = &ctx.reference {
-            if reference.spacing.iter().any(|&s| s != ctx.spacing) {
-                return Err(SphError::InvalidSetup(
-                    "graded particles need the surface contact between bodies (the particle-pair penalty \
-                     contact has one spacing)"
-                        .into(),
-                ));
-            }
+        if ctx.graded {
+            return Err(SphError::InvalidSetup(
+                "graded particles need the surface contact between bodies (the particle-pair penalty contact \
+                 has one spacing)"
+                    .into(),
+            ));
         }
         let settings = self.with_modulus_of(ctx.bodies.iter().map(|b| b.modulus));
         Ok(Box::new(PenaltyContact::new(settings, ctx.spacing)))

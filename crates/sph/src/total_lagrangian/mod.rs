@@ -105,26 +105,20 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         let surfaces: Vec<_> = bodies.iter().map(|b| b.contact_surface.clone()).collect();
         let hub_setups: Vec<_> = bodies.iter().map(|b| b.hub.clone()).collect();
         let body_sizes: Vec<usize> = bodies.iter().map(|b| b.positions.len()).collect();
-        let given_spacing = given_spacings(&settings, &bodies);
         let mut setup = set_up::<K, D>(settings, &bodies)?;
         initial_surface_layer::<K, D>(&mut setup);
         let reference = setup.particles.position.clone();
         let volume0: Vec<Real> = (0..setup.particles.len())
             .map(|i| setup.particles.volume(i))
             .collect();
-        let spacing: Vec<Real> = setup
-            .particles
-            .original_index
-            .iter()
-            .map(|&o| given_spacing[o as usize])
-            .collect();
+        let spacing = setup.spacing.clone();
         let (dx, h) = (setup.settings.spacing, setup.radii.h);
         let smoothing: Vec<Real> = spacing
             .iter()
             .map(|&s| if s == dx { h } else { h * s / dx })
             .collect();
         let smoothing_min = smoothing.iter().cloned().fold(h, Real::min);
-        if spacing.iter().any(|&s| s != dx) {
+        if setup.graded {
             setup.clock = TimeStepControl::new(setup.settings.cfl, smoothing_min);
             setup
                 .clock
@@ -134,7 +128,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             ReferencePairs::build::<K>(&reference, &setup.particles.body, &volume0, &smoothing);
         let correction = reference_corrections(&reference, &volume0, &pairs);
         let gradient_sum = corrected_gradient_sums(&volume0, &pairs, &correction);
-        let consistency = match smoothing_min < h {
+        let consistency = match setup.graded {
             // The flags given; the lattice-based detection does not hold for graded particles (the correction
             // finds the rest by its kernel-gradient indicator).
             true => {
@@ -167,6 +161,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             spacing: &spacing,
             carriers: &carriers,
         };
+        let graded = setup.graded;
         let core = Core::new(setup, &surfaces, &body_sizes, Some(geometry), hubs)?;
         let n = core.particles.len();
         let formulation = TotalLagrangian {
@@ -176,7 +171,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             volume0,
             smoothing,
             smoothing_min,
-            graded: smoothing_min < core.radii.h,
+            graded,
             consistency,
             pairs,
             correction,
@@ -197,18 +192,6 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         solver.refresh();
         Ok(solver)
     }
-}
-
-/// The spacing of every particle, given order: the bodies' own where graded, the settings' otherwise.
-fn given_spacings<const D: usize>(settings: &SolverSettings, bodies: &[BodySetup<D>]) -> Vec<Real> {
-    let dx = settings.spacing;
-    bodies
-        .iter()
-        .flat_map(|b| match b.particle_spacings.is_empty() {
-            true => vec![dx; b.positions.len()],
-            false => b.particle_spacings.clone(),
-        })
-        .collect()
 }
 
 /// The surface layer of the initial configuration (depths and normals, which the particle-pair penalty
