@@ -192,7 +192,7 @@ pub fn surface_contact_settings(case: &Case) -> SurfaceContactSettings {
 
 /// The total-Lagrangian settings of a case, `None` for the updated-Lagrangian formulation.
 pub fn total_lagrangian_settings(case: &Case) -> Option<TlSettings> {
-    (case.solver.formulation == FormulationChoice::TotalLagrangian).then(|| TlSettings {
+    (case.solver.formulation == FormulationChoice::TotalLagrangian).then_some(TlSettings {
         hourglass: case.solver.hourglass,
     })
 }

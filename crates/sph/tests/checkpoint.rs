@@ -155,10 +155,7 @@ fn damaged_or_foreign_tl_checkpoints_are_refused() {
     )
     .unwrap();
     assert!(TlCheckpoint::<2>::from_bytes(&ul.checkpoint().to_bytes()).is_err());
-    let mut other = tl_solver_with(TlSettings {
-        hourglass: 2.0,
-        ..TlSettings::default()
-    });
+    let mut other = tl_solver_with(TlSettings { hourglass: 2.0 });
     let ck = TlCheckpoint::from_bytes(&bytes).unwrap();
     assert!(matches!(
         other.restore(ck),

@@ -59,10 +59,7 @@ fn stress_force_is_the_negative_gradient_of_the_strain_energy() {
     let body = block("b", [0.0, 0.0], 5, 4, DX, [0.0; 2]);
     let mut settings = SolverSettings::paper(DX);
     settings.viscosity = None;
-    let tl = TlSettings {
-        hourglass: 0.0,
-        ..TlSettings::default()
-    };
+    let tl = TlSettings { hourglass: 0.0 };
     let mut solver = Tl::new(settings, vec![body], tl).unwrap();
     let wobble = |x: &Vector<2>| {
         let k = (x[0] / DX * 7.0 + x[1] / DX * 3.0).sin();

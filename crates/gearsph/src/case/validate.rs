@@ -134,18 +134,18 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
     let mut c = Checker {
         problems: Vec::new(),
     };
-    discretization_ranges(c, case);
-    solver_ranges(c, case);
+    discretization_ranges(&mut c, case);
+    solver_ranges(&mut c, case);
     c.problems.extend(super::scheme::combination_problems(case));
-    graded_surfaces(c, case);
-    output_ranges(c, case);
-    materials(c, case);
+    graded_surfaces(&mut c, case);
+    output_ranges(&mut c, case);
+    materials(&mut c, case);
     if let Some(g) = &case.gear_pair {
-        gear_pair(c, g);
-        check_material(c, case, "gear_pair.material".to_string(), &g.material);
+        gear_pair(&mut c, g);
+        check_material(&mut c, case, "gear_pair.material".to_string(), &g.material);
     }
-    bodies(c, case, tainted);
-    probes(c, case);
+    bodies(&mut c, case, tainted);
+    probes(&mut c, case);
     c.problems
 }
 

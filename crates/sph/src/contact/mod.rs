@@ -48,6 +48,9 @@ pub struct ContactInput<'a, const D: usize> {
     pub deformation: &'a [Matrix<D>],
 }
 
+/// `carriers(p, d)`: the particles and weights that carry the point `X_p + d` of particle `p`.
+pub type Carriers<'a, const D: usize> = dyn Fn(usize, &Vector<D>) -> Vec<(u32, Real)> + 'a;
+
 /// What a formulation knows of its reference configuration, for a contact that carries surface points on the
 /// particles' displacements (total-Lagrangian only).
 pub struct ReferenceGeometry<'a, const D: usize> {
@@ -56,7 +59,7 @@ pub struct ReferenceGeometry<'a, const D: usize> {
     /// Each particle's spacing, m.
     pub spacing: &'a [Real],
     /// `carriers(p, d)`: the particles and weights that carry the point `X_p + d` (weights summing to 1).
-    pub carriers: &'a dyn Fn(usize, &Vector<D>) -> Vec<(u32, Real)>,
+    pub carriers: &'a Carriers<'a, D>,
 }
 
 /// A body as a contact model sees it.

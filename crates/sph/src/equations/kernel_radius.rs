@@ -26,10 +26,11 @@ impl KernelRadiusFilter {
         KernelRadiusFilter { cutoff }
     }
 
-    /// Whether a pair across bodies with surface gap `gap` (m) interacts.
+    /// Whether a pair across bodies with surface gap `gap` (m) interacts. A gap that is not a number admits
+    /// the pair, so that the fields' finiteness check after the step reports it.
     #[inline]
     pub fn admits(&self, gap: Real) -> bool {
-        !(gap >= self.cutoff)
+        gap < self.cutoff || gap.is_nan()
     }
 
     /// Whether an admitted pair of particles of different bodies enters this step's kinematics (stage 1).
@@ -57,7 +58,8 @@ impl KernelRadiusFilter {
     /// only while it pushes the particles apart; contact transmits compression and shear, never tension.
     #[inline]
     pub fn transmits<const D: usize>(a: &Vector<D>, x_ij: &Vector<D>) -> bool {
-        !(a.dot(x_ij) <= 0.0)
+        let push = a.dot(x_ij);
+        push > 0.0 || push.is_nan()
     }
 }
 
