@@ -164,29 +164,28 @@ fn material(case: &Case, name: &str, key: &str) -> AppResult<ElasticMaterial> {
     Ok(m.elastic())
 }
 
-/// The penalty contact of a case (`solver.penalty`); the modulus 0 stands for the bodies' largest, which the
-/// contact takes at set-up.
+/// The penalty contact of a case (`solver.penalty`); its modulus is the bodies' largest, which the contact
+/// takes at set-up.
 pub fn penalty_settings(case: &Case) -> PenaltySettings {
     let pc = &case.solver.penalty;
     PenaltySettings {
         stiffness_scale: pc.stiffness_scale,
         damping: pc.damping,
         distance: pc.distance,
-        modulus: 0.0,
+        ..PenaltySettings::default()
     }
 }
 
 /// The surface contact of a case (`solver.contact = "surface"`): stiffness scale and damping of
-/// `solver.penalty`, `solver.friction`; the modulus and density 0 stand for the bodies' largest, which the
-/// contact takes at set-up.
+/// `solver.penalty`, `solver.friction`; its modulus and density are the bodies' largest, which the contact
+/// takes at set-up.
 pub fn surface_contact_settings(case: &Case) -> SurfaceContactSettings {
     let pc = &case.solver.penalty;
     SurfaceContactSettings {
         stiffness_scale: pc.stiffness_scale,
         damping: pc.damping,
         friction: case.solver.friction,
-        modulus: 0.0,
-        density: 0.0,
+        ..SurfaceContactSettings::default()
     }
 }
 

@@ -453,6 +453,9 @@ impl<F: Formulation<D>, const D: usize> Simulation<D> for SphSolver<F, D> {
     fn surface_penetration(&self) -> Option<(Real, usize)> {
         self.core.contact.surface_penetration()
     }
+    fn contact_separates_bodies(&self) -> bool {
+        self.core.contact.separates_bodies()
+    }
     fn hubs(&self) -> &[Hub<D>] {
         SphSolver::hubs(self)
     }

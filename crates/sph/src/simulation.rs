@@ -49,6 +49,8 @@ pub trait Simulation<const D: usize> {
     /// With a surface contact: the deepest penetration of one body's surface into another's in the last
     /// evaluation (m) and the particle carrying that surface point; `None` for contacts between particles.
     fn surface_penetration(&self) -> Option<(Real, usize)>;
+    /// Whether the contact between bodies keeps them apart ([`crate::contact::ContactModel::separates_bodies`]).
+    fn contact_separates_bodies(&self) -> bool;
     /// The rigid hubs on their axes ([`crate::motion`]).
     fn hubs(&self) -> &[crate::motion::Hub<D>];
 }

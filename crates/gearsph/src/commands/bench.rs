@@ -9,10 +9,12 @@
 use crate::case::{load_case, Case};
 use crate::run::{run_case, RunOptions};
 use crate::{AppError, AppResult};
-use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
+use sph::equations::penalty::PenaltySettings;
+use sph::solver::UpdatedLagrangian;
+use sph::total_lagrangian::{TlSettings, TotalLagrangian};
 use sph::{
-    BodySetup, CubicSpline, ElasticMaterial, Simulation, SolverSettings, StressState,
-    UpdatedLagrangianSolver, Vector,
+    BodySetup, Contact, CubicSpline, ElasticMaterial, Restartable, Simulation, SolverSettings,
+    StressState, Vector,
 };
 use std::time::Instant;
 
@@ -106,20 +108,27 @@ fn measure<const D: usize>(
         settings.stress_state = StressState::ThreeD;
     }
     let bodies = blocks::<D>(per_block, dx);
-    let setup = crate::AppError::Setup;
     match formulation {
-        BenchFormulation::UpdatedLagrangian => time_steps(
-            label,
-            UpdatedLagrangianSolver::<CubicSpline, D>::new(settings, bodies).map_err(setup)?,
-            steps,
-        ),
-        BenchFormulation::TotalLagrangian => time_steps(
-            label,
-            TotalLagrangianSolver::<CubicSpline, D>::new(settings, bodies, TlSettings::default())
-                .map_err(setup)?,
-            steps,
-        ),
+        BenchFormulation::UpdatedLagrangian => {
+            timed::<UpdatedLagrangian<CubicSpline, D>, D>(label, settings, bodies, steps)
+        }
+        BenchFormulation::TotalLagrangian => {
+            // The total-Lagrangian formulation takes no kernel-radius contact: the particle-pair penalty one.
+            settings.contact = Contact::new(PenaltySettings::default());
+            timed::<TotalLagrangian<CubicSpline, D>, D>(label, settings, bodies, steps)
+        }
     }
+}
+
+/// Builds the solver of formulation `F` and times it.
+fn timed<F: Restartable<D>, const D: usize>(
+    label: &str,
+    settings: SolverSettings,
+    bodies: Vec<BodySetup<D>>,
+    steps: u64,
+) -> AppResult<()> {
+    let solver = F::build(settings, bodies, TlSettings::default()).map_err(AppError::Setup)?;
+    time_steps(label, solver, steps)
 }
 
 /// One warm-up step, then `steps` timed ones.

@@ -107,6 +107,11 @@ pub trait ContactModel<const D: usize>: Send + Sync {
     fn pair_filter(&self) -> Option<&KernelRadiusFilter> {
         None
     }
+    /// Whether the contact keeps bodies apart, so that particles of different bodies found much closer than a
+    /// spacing mean a failed step (false: bodies may pass through each other).
+    fn separates_bodies(&self) -> bool {
+        true
+    }
     /// Whether [`ContactModel::accelerations`] exerts forces at all (false: the model acts through the pair
     /// filter, or not at all).
     fn exerts_forces(&self) -> bool {

@@ -26,6 +26,9 @@ impl<const D: usize> ContactModel<D> for NoContact {
     fn stable_time_step(&self, _mass: &[Real], _cfl: Real) -> Real {
         Real::INFINITY
     }
+    fn separates_bodies(&self) -> bool {
+        false
+    }
     fn exerts_forces(&self) -> bool {
         false
     }
