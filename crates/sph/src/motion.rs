@@ -9,8 +9,10 @@
 //! kicks update omega, the drift theta. The work of the applied torque, `sum T d theta`, is kept for the energy
 //! balance.
 //!
-//! The axis is the z axis through `centre`: in 2D the plane's normal, in 3D the extrusion axis of the gears. In
-//! 2D every torque and inertia is per metre of thickness.
+//! The axis is the z axis through `centre`: in 2D the plane's normal, in 3D the extrusion axis of the bodies. The
+//! same code serves both: a turn about z rotates the x and y components and keeps the z component, the arm of a
+//! particle is its in-plane offset from the axis, and a torque is the z component of a moment. In 2D every torque
+//! and inertia is per metre of thickness.
 
 use crate::math::{Real, Vector};
 use crate::particles::Particles;
@@ -50,11 +52,12 @@ pub struct HubState {
 #[derive(Clone, Debug)]
 pub struct Hub<const D: usize> {
     body: usize,
-    centre: [Real; 2],
+    /// A point of the axis, m.
+    centre: Vector<D>,
     /// Particle indices of the members, in the solver's order.
     members: Vec<u32>,
-    /// `X - c` of each member in the x-y plane (the reference arms), m.
-    arms: Vec<[Real; 2]>,
+    /// The reference arm of each member: the in-plane offset of `X` from the axis ([`arm_of`]), m.
+    arms: Vec<Vector<D>>,
     own_inertia: Real,
     added_inertia: Real,
     torque: Real,
@@ -62,8 +65,36 @@ pub struct Hub<const D: usize> {
     state: HubState,
 }
 
-fn cross(r: [Real; 2], f: [Real; 2]) -> Real {
+/// The arm of `x` about the z axis through `centre`: the offset `x - centre` in the x-y plane, its z component
+/// (in 3D) zero, m.
+pub fn arm_of<const D: usize>(x: &Vector<D>, centre: &Vector<D>) -> Vector<D> {
+    let mut r = Vector::<D>::zeros();
+    r[0] = x[0] - centre[0];
+    r[1] = x[1] - centre[1];
+    r
+}
+
+/// `r` turned about the z axis by the angle whose sine and cosine are `sin` and `cos`: the x and y components
+/// rotated, the z component (in 3D) kept.
+pub fn turned_about_z<const D: usize>(r: &Vector<D>, sin: Real, cos: Real) -> Vector<D> {
+    let mut out = *r;
+    out[0] = cos * r[0] - sin * r[1];
+    out[1] = sin * r[0] + cos * r[1];
+    out
+}
+
+/// The z component of the moment `r x f`, the torque about the z axis of a force `f` with arm `r`.
+pub fn moment_about_z<const D: usize>(r: &Vector<D>, f: &Vector<D>) -> Real {
     r[0] * f[1] - r[1] * f[0]
+}
+
+/// The velocity of a rigid turn about the z axis at angular velocity `omega` at arm `r`, `omega e_z x r`: in the
+/// x-y plane (its z component zero).
+pub fn turn_velocity<const D: usize>(omega: Real, r: &Vector<D>) -> Vector<D> {
+    let mut v = Vector::<D>::zeros();
+    v[0] = -omega * r[1];
+    v[1] = omega * r[0];
+    v
 }
 
 impl<const D: usize> Hub<D> {
@@ -76,13 +107,10 @@ impl<const D: usize> Hub<D> {
         reference: &[Vector<D>],
         mass: &[Real],
     ) -> Self {
-        let centre = [setup.centre[0], setup.centre[1]];
-        let arms: Vec<[Real; 2]> = members
+        let centre = setup.centre;
+        let arms: Vec<Vector<D>> = members
             .iter()
-            .map(|&i| {
-                let x = &reference[i as usize];
-                [x[0] - centre[0], x[1] - centre[1]]
-            })
+            .map(|&i| arm_of(&reference[i as usize], &centre))
             .collect();
         let own_inertia = members
             .iter()
@@ -114,9 +142,9 @@ impl<const D: usize> Hub<D> {
         self.body
     }
 
-    /// The axis point (x, y), m.
-    pub fn centre(&self) -> [Real; 2] {
-        self.centre
+    /// A point of the axis (the axis is parallel to z), m: the set-up's.
+    pub fn centre(&self) -> &Vector<D> {
+        &self.centre
     }
 
     /// The state of the degree of freedom.
@@ -207,12 +235,8 @@ impl<const D: usize> Motion<D> for Hub<D> {
             self.state.omega += dt * (self.torque + self.state.reaction_torque) / inertia;
         }
         for &i in &self.members {
-            let x = &particles.position[i as usize];
-            let r = [x[0] - self.centre[0], x[1] - self.centre[1]];
-            let v = &mut particles.velocity[i as usize];
-            *v = Vector::<D>::zeros();
-            v[0] = -self.state.omega * r[1];
-            v[1] = self.state.omega * r[0];
+            let r = arm_of(&particles.position[i as usize], &self.centre);
+            particles.velocity[i as usize] = turn_velocity(self.state.omega, &r);
         }
     }
 
@@ -225,22 +249,19 @@ impl<const D: usize> Motion<D> for Hub<D> {
         }
     }
 
-    /// The members rigidly at the current angle, with the rigid velocity.
+    /// The members rigidly at the current angle, with the rigid velocity; their z coordinates (in 3D) are kept.
     fn place(&self, particles: &mut Particles<D>) {
         let (s, c) = self.state.angle.sin_cos();
         for (&i, a) in self.members.iter().zip(&self.arms) {
-            let r = [c * a[0] - s * a[1], s * a[0] + c * a[1]];
+            let r = turned_about_z(a, s, c);
             let x = &mut particles.position[i as usize];
             x[0] = self.centre[0] + r[0];
             x[1] = self.centre[1] + r[1];
-            let v = &mut particles.velocity[i as usize];
-            *v = Vector::<D>::zeros();
-            v[0] = -self.state.omega * r[1];
-            v[1] = self.state.omega * r[0];
+            particles.velocity[i as usize] = turn_velocity(self.state.omega, &r);
         }
     }
 
-    /// The reaction torque `T_r = sum_hub (x_i - c) x m_i a_i`.
+    /// The reaction torque `T_r = e_z . sum_hub (x_i - c) x m_i a_i`.
     fn measure(
         &mut self,
         particles: &Particles<D>,
@@ -253,9 +274,8 @@ impl<const D: usize> Motion<D> for Hub<D> {
             .iter()
             .map(|&i| {
                 let i = i as usize;
-                let x = &position[i];
                 let f = acceleration(i) * mass[i];
-                cross([x[0] - self.centre[0], x[1] - self.centre[1]], [f[0], f[1]])
+                moment_about_z(&arm_of(&position[i], &self.centre), &f)
             })
             .sum();
     }

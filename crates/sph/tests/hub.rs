@@ -1,6 +1,9 @@
 //! Rigid hubs on fixed axes: an elastic ring driven by a torque on its hub keeps the balance of energy (kinetic,
 //! lumped, strain and hourglass against the work of the torque) and of angular momentum (against the torque's
-//! impulse); a held hub measures the torque that holds the ring; a restored solver continues bit for bit.
+//! impulse); a held hub measures the torque that holds the ring; a restored solver continues bit for bit. In 3D
+//! (an annulus extruded along z) a hub turns about the z axis through its centre: a rigid ring spun up by a torque
+//! gains the torque's impulse as angular momentum with its particles on their circles and their z unchanged, and
+//! a held hub measures the z component of the torque that stops a spinning ring.
 
 mod common;
 
@@ -8,9 +11,10 @@ use common::steel_body;
 use sph::motion::HubSetup;
 use sph::total_lagrangian::checkpoint::TlCheckpoint;
 use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
-use sph::{BodySetup, CubicSpline, SolverSettings, Vector};
+use sph::{BodySetup, CubicSpline, SolverSettings, StressState, Vector};
 
 type Tl = TotalLagrangianSolver<CubicSpline, 2>;
+type Tl3 = TotalLagrangianSolver<CubicSpline, 3>;
 
 const DX: f64 = 0.25e-3;
 const OUTER: f64 = 6e-3;
@@ -192,4 +196,129 @@ fn restored_hub_continues_bit_for_bit() {
     assert!(c
         .restore(TlCheckpoint::from_bytes(&bytes).unwrap())
         .is_err());
+}
+
+/// The 3D ring's spacing, radii, layers along z and axis point (off the origin, at a height of its own: the axis is
+/// parallel to z, so that only its x and y matter).
+const DX3: f64 = 0.5e-3;
+const OUTER3: f64 = 4e-3;
+const BORE3: f64 = 1.5e-3;
+const LAYERS3: usize = 4;
+const CENTRE3: [f64; 3] = [1.0e-3, -0.5e-3, 0.7e-3];
+
+/// A steel annulus about the axis through [`CENTRE3`] extruded along z on a cubic lattice; its hub is the
+/// particles within `hub_depth` spacings of the bore (all of them for an infinite depth).
+fn ring_3d(torque: f64, omega: f64, locked: bool, hub_depth: f64) -> BodySetup<3> {
+    let n = (OUTER3 / DX3).ceil() as i64;
+    let mut positions = Vec::new();
+    for k in 0..LAYERS3 {
+        for j in -n..=n {
+            for i in -n..=n {
+                let (x, y) = (i as f64 * DX3, j as f64 * DX3);
+                if (BORE3..OUTER3).contains(&x.hypot(y)) {
+                    let z = (k as f64 + 0.5) * DX3;
+                    positions.push(Vector::<3>::new(CENTRE3[0] + x, CENTRE3[1] + y, z));
+                }
+            }
+        }
+    }
+    let centre = Vector::<3>::from(CENTRE3);
+    let arm = |p: &Vector<3>| (p[0] - centre[0]).hypot(p[1] - centre[1]);
+    let members = positions
+        .iter()
+        .map(|p| arm(p) < BORE3 + hub_depth * DX3)
+        .collect();
+    let velocities = positions
+        .iter()
+        .map(|p| Vector::<3>::new(-omega * (p[1] - centre[1]), omega * (p[0] - centre[0]), 0.0))
+        .collect();
+    let mut body = steel_body("ring", positions, DX3.powi(3), Vector::<3>::zeros());
+    body.velocities = velocities;
+    body.hub = Some(HubSetup {
+        members,
+        centre,
+        added_inertia: 0.0,
+        torque,
+        angular_velocity: omega,
+        locked,
+    });
+    body
+}
+
+fn solver_3d(body: BodySetup<3>) -> Tl3 {
+    let mut settings = SolverSettings::paper(DX3);
+    settings.viscosity = None;
+    settings.stress_state = StressState::ThreeD;
+    Tl3::new(settings, vec![body], TlSettings::default()).unwrap()
+}
+
+/// The z component of the 3D ring's angular momentum about the axis, with the hub's lumped part.
+fn angular_momentum_3d(s: &Tl3) -> f64 {
+    let p = s.particles();
+    let own: f64 = (0..p.len())
+        .map(|i| {
+            let (x, v) = (p.position[i], p.velocity[i]);
+            p.mass[i] * ((x[0] - CENTRE3[0]) * v[1] - (x[1] - CENTRE3[1]) * v[0])
+        })
+        .sum();
+    let hub = &s.hubs()[0];
+    own + hub.added_inertia() * hub.state().omega
+}
+
+/// A 3D ring turned by a torque on a hub of all its particles turns rigidly about z: the angular momentum gained
+/// is the torque's impulse (1e-6 of it: the rigid ring is not strained, so the reaction torque is rounding), each
+/// particle stays on its circle about the axis (1e-9 of its radius) at its own height (bit for bit).
+#[test]
+fn torque_turns_a_3d_ring_about_the_z_axis() {
+    let torque = 60.0;
+    let mut s = solver_3d(ring_3d(torque, 0.0, false, f64::INFINITY));
+    let start = s.particles().position.clone();
+    let radius = |x: &Vector<3>| (x[0] - CENTRE3[0]).hypot(x[1] - CENTRE3[1]);
+    while s.time() < 10e-6 {
+        s.step().unwrap();
+    }
+    let (angle, impulse) = (s.hubs()[0].state().angle, torque * s.time());
+    let momentum = angular_momentum_3d(&s);
+    let p = s.particles();
+    let worst_radius = (0..p.len())
+        .map(|i| (radius(&p.position[i]) / radius(&start[i]) - 1.0).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "3D ring of {} particles turned by {angle:.3} rad in {:.1} us: angular momentum {momentum:.6e}, impulse \
+         {impulse:.6e} N m s ({:.2e}); largest radius change {worst_radius:.2e}",
+        p.len(),
+        1e6 * s.time(),
+        momentum / impulse - 1.0
+    );
+    assert!(angle > 0.1, "{angle}");
+    assert!((momentum / impulse - 1.0).abs() < 1e-6);
+    assert!(worst_radius < 1e-9, "{worst_radius}");
+    assert!((0..p.len()).all(|i| p.position[i][2].to_bits() == start[i][2].to_bits()));
+}
+
+/// A 3D ring spinning against a held hub at its bore is stopped by it: the z component of the reaction torque
+/// equals the rate of change of the ring's angular momentum about z (1% of its largest).
+#[test]
+fn held_hub_stops_a_3d_ring() {
+    let mut s = solver_3d(ring_3d(0.0, 50.0, true, HUB_DEPTH));
+    let mut previous = (s.time(), angular_momentum_3d(&s));
+    let mut previous_reaction = -s.hubs()[0].state().reaction_torque;
+    let (mut worst, mut largest) = (0.0_f64, 0.0_f64);
+    for _ in 0..200 {
+        s.step().unwrap();
+        let now = (s.time(), angular_momentum_3d(&s));
+        let rate = (now.1 - previous.1) / (now.0 - previous.0);
+        let reaction = -s.hubs()[0].state().reaction_torque;
+        largest = largest.max(rate.abs());
+        worst = worst.max((rate - 0.5 * (reaction + previous_reaction)).abs());
+        previous = now;
+        previous_reaction = reaction;
+    }
+    println!(
+        "held hub in 3D: largest |dL/dt| {largest:.4e} N m, largest difference from the hub's torque {:.3}% of it",
+        100.0 * worst / largest
+    );
+    assert_eq!(s.hubs()[0].state().angle, 0.0);
+    assert!(largest > 0.0);
+    assert!(worst < 0.01 * largest, "{worst} of {largest}");
 }
