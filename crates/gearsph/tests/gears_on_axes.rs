@@ -250,7 +250,7 @@ fn impact_on_axes_matches_the_two_inertia_model() {
         roll_angles: Some(vec![pitch_roll]),
         max_iterations: 50,
         progress: None,
-        tangent: gearsph::mesh::statics::TangentMode::Split,
+        tangent: sph::statics::TangentMode::Split,
     };
     let k = gearsph::mesh::run_mesh(&case, &opts).unwrap().points[0].mesh_stiffness;
     let lumped_force = v_rel * (k * m_eq).sqrt();

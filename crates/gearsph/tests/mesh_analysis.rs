@@ -8,9 +8,9 @@ mod common;
 use common::run_bin;
 use gear::mesh_stiffness::{mesh_stiffness, MeshStiffnessParams};
 use gearsph::case::Case;
-use gearsph::mesh::statics::TangentMode;
 use gearsph::mesh::{run_mesh, MeshLoad, MeshOptions, RESIDUAL_TOLERANCE};
 use gearsph::model;
+use sph::statics::TangentMode;
 
 /// The embedded gears-on-axes case (the paper's pair on its axes) at 0.5 mm spacing, the CI size.
 fn ci_case() -> Case {

@@ -24,6 +24,7 @@ pub mod particles;
 mod setup;
 pub mod simulation;
 pub mod solver;
+pub mod statics;
 pub mod timestep;
 pub mod total_lagrangian;
 
@@ -33,4 +34,4 @@ pub use kernel::{CubicSpline, Kernel, WendlandC2};
 pub use material::{ElasticMaterial, StressState};
 pub use math::{Matrix, Real, Vector};
 pub use simulation::Simulation;
-pub use solver::{BodySetup, UpdatedLagrangianSolver, SolverSettings};
+pub use solver::{BodySetup, SolverSettings, UpdatedLagrangianSolver};

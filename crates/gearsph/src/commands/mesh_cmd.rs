@@ -4,10 +4,10 @@ use crate::case::load_case;
 use crate::commands::gear_cmd::parse_line_load;
 use crate::commands::run_cmd::set_threads;
 use crate::mesh::outputs::{summary, write_figures, write_mesh_csv};
-use crate::mesh::statics::TangentMode;
 use crate::mesh::{run_mesh, MeshLoad, MeshOptions};
 use crate::output::write_atomic;
 use crate::{AppError, AppResult};
+use sph::statics::TangentMode;
 use std::path::PathBuf;
 
 /// Arguments of `gearsph mesh`.

@@ -5,13 +5,12 @@
 //! pinion roll angle, both gears on their axes with `max(teeth, 3)` teeth modelled, so that the neighbouring
 //! pair that shares the load in double contact is in the model. Both hubs are held; the driver's hub is turned
 //! on by the angle that carries the load (displacement control, which leaves no rigid-body mode free) and the
-//! static equilibrium is solved by Newton's method ([`statics`]). The load is the torque on the driver's hub over its base
-//! radius: the force along the line of action, per metre of face width. The angle is corrected until the load
-//! is within [`LOAD_TOLERANCE`] of the one asked for, and the mesh stiffness is that load over the driver's
-//! turn along the line of action, `k = F_bt / (r_b1 delta_theta)`.
+//! static equilibrium is solved by the solver's Newton's method ([`sph::statics`]). The load is the torque on the
+//! driver's hub over its base radius: the force along the line of action, per metre of face width. The angle is
+//! corrected until the load is within [`LOAD_TOLERANCE`] of the one asked for, and the mesh stiffness is that load
+//! over the driver's turn along the line of action, `k = F_bt / (r_b1 delta_theta)`.
 
 pub mod outputs;
-pub mod statics;
 
 use crate::case::{
     AxisSpec, Case, ContactPointChoice, Dimension, DrivenFixed, FormulationChoice, TeethModelled,
@@ -19,9 +18,9 @@ use crate::case::{
 use crate::gear_stress::{fillet_storage, root_stress};
 use crate::model::{self, GearModel};
 use crate::{AppError, AppResult};
+use sph::statics::{StaticCost, StaticProblem, TangentMode};
 use sph::total_lagrangian::TotalLagrangianSolver;
-use sph::{CubicSpline, Kernel, WendlandC2};
-use statics::{StaticCost, StaticProblem, TangentMode};
+use sph::{CubicSpline, Kernel, Vector, WendlandC2};
 
 /// The relative load error at which a position is accepted.
 pub const LOAD_TOLERANCE: f64 = 0.01;
@@ -198,7 +197,7 @@ fn run_with<K: Kernel>(case: &Case, opts: &MeshOptions) -> AppResult<MeshResult>
     solver.set_hub_locked(1, true);
     let gm = model.gear.clone().expect("a gear model");
     let spin = gm.placement.driver_spin;
-    let centres = [gm.placement.driver.centre, gm.placement.driven.centre];
+    let centres = [gm.placement.driver.centre, gm.placement.driven.centre].map(Vector::<2>::from);
     let mut problem = StaticProblem::new(&mut solver, 2.0 * model.settings.spacing, opts.tangent);
     let fillets = fillet_storage(problem.solver(), &model);
     // First guess of the stiffness: 1.5e10 N/m^2 (typical of steel spur gears).
@@ -210,8 +209,8 @@ fn run_with<K: Kernel>(case: &Case, opts: &MeshOptions) -> AppResult<MeshResult>
         if k > 0 {
             // Both gears roll on rigidly, as conjugate involutes do, carrying the loaded deformation along.
             let turn = roll - roll_of(k - 1);
-            problem.turn_body(0, centres[0], spin * turn);
-            problem.turn_body(1, centres[1], -spin * turn * r_b1 / r_b2);
+            problem.turn_body(0, &centres[0], spin * turn);
+            problem.turn_body(1, &centres[1], -spin * turn * r_b1 / r_b2);
             problem.contact_moved();
         }
         let at = Position {
@@ -250,7 +249,7 @@ struct Position {
 /// The equilibrium at one position: the driver's approach along the line of action (`approach`, m, kept from
 /// the last position) corrected until the load is within [`LOAD_TOLERANCE`] of the target.
 fn solve_position<K: Kernel>(
-    problem: &mut StaticProblem<'_, K>,
+    problem: &mut StaticProblem<'_, K, 2>,
     gm: &GearModel,
     fillets: &[Vec<usize>],
     at: &Position,
@@ -259,7 +258,7 @@ fn solve_position<K: Kernel>(
 ) -> AppResult<MeshPoint> {
     let spin = gm.placement.driver_spin;
     let r_b1 = gm.pair.driver().base_radius();
-    let centre = gm.placement.driver.centre;
+    let centre = Vector::<2>::from(gm.placement.driver.centre);
     let mut step = if *approach == 0.0 {
         at.target / at.stiffness_guess
     } else {
@@ -270,7 +269,7 @@ fn solve_position<K: Kernel>(
     for _ in 0..8 {
         if step != 0.0 {
             *approach += step;
-            problem.turn_body(0, centre, spin * step / r_b1);
+            problem.turn_body(0, &centre, spin * step / r_b1);
         }
         // The solve measures the residual against the target and the point reports it against the load, which
         // is accepted within LOAD_TOLERANCE of the target: solving to the tolerance times (1 - LOAD_TOLERANCE)

@@ -38,13 +38,15 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         self.refresh();
     }
 
-    /// Turns body `body` rigidly by `angle` (rad, about +z) about `centre`, as it is deformed now, and its hub
-    /// with it (without work): a prescribed rigid roll. The stresses are unchanged by the rotation (the
+    /// Turns body `body` rigidly by `angle` (rad) about the z axis through `centre`, as it is deformed now, and its
+    /// hub with it (without work): a prescribed rigid turn. The x and y components of the positions and
+    /// velocities turn, their z components (in 3D) are kept. The stresses are unchanged by the rotation (the
     /// formulation is objective); the contact and accelerations are recomputed.
-    pub fn turn_body(&mut self, body: usize, centre: [Real; 2], angle: Real) {
+    pub fn turn_body(&mut self, body: usize, centre: &Vector<D>, angle: Real) {
         let (s, c) = angle.sin_cos();
         let p = &mut self.core.particles;
-        let rotate = |x: &mut Vector<D>, about: [Real; 2]| {
+        let origin = Vector::<D>::zeros();
+        let rotate = |x: &mut Vector<D>, about: &Vector<D>| {
             let (dx, dy) = (x[0] - about[0], x[1] - about[1]);
             x[0] = about[0] + c * dx - s * dy;
             x[1] = about[1] + s * dx + c * dy;
@@ -52,7 +54,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         for i in 0..p.len() {
             if p.body[i] as usize == body {
                 rotate(&mut p.position[i], centre);
-                rotate(&mut p.velocity[i], [0.0, 0.0]);
+                rotate(&mut p.velocity[i], &origin);
             }
         }
         for hub in self.core.hubs.iter_mut().filter(|h| h.body() == body) {
@@ -127,6 +129,55 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
     /// The surface contact's surfaces and state; `None` with the particle-pair contact.
     pub fn contact_surfaces(&self) -> Option<&SurfaceContact<D>> {
         self.formulation.model.surfaces()
+    }
+
+    /// The radius of the kernel's support, `K::SUPPORT h` with the largest smoothing length `h`, m. The internal
+    /// force on a particle depends on the particles within two supports of it (its neighbours' deformation
+    /// gradients read their own neighbours).
+    pub fn support_radius(&self) -> Real {
+        let h = self
+            .formulation
+            .smoothing
+            .iter()
+            .cloned()
+            .fold(self.core.radii.h, Real::max);
+        K::SUPPORT * h
+    }
+
+    /// The particle spacing of each particle (solver order), m: its smoothing length over the smoothing ratio,
+    /// the spacing given to its body for graded particles, the solver's spacing otherwise (to rounding).
+    pub fn particle_spacings(&self) -> Vec<Real> {
+        let ratio = self.core.settings.smoothing_ratio;
+        self.formulation
+            .smoothing
+            .iter()
+            .map(|&h| h / ratio)
+            .collect()
+    }
+
+    /// Whether the tangent stiffness of the forces (minus their derivative with respect to the positions) is
+    /// symmetric: true for uniform particles, whose elastic, hourglass and contact forces derive from a
+    /// potential (symmetric but for the kernel's and the contact's small asymmetries); false for graded
+    /// particles, whose zeroth-order consistency correction ([`super::consistency`]) is not the gradient of an
+    /// energy, so that the symmetric part of their tangent need not be positive definite.
+    pub fn tangent_is_symmetric(&self) -> bool {
+        !self.formulation.graded
+    }
+
+    /// The particles whose displacements change the contact forces of the last evaluation, ascending: the
+    /// particles in contact and their reference neighbours (with the surface contact, the particles that carry
+    /// the surface points in contact, whose positions are weighted sums over these). Empty without contact.
+    pub fn contact_carriers(&self) -> Vec<usize> {
+        let in_contact = self.formulation.in_contact(&self.core);
+        let n = in_contact.len();
+        let mut carrier = vec![false; n];
+        for i in (0..n).filter(|&i| in_contact[i]) {
+            carrier[i] = true;
+            for q in self.formulation.pairs.of(i) {
+                carrier[q.j as usize] = true;
+            }
+        }
+        (0..n).filter(|&i| carrier[i]).collect()
     }
 
     /// The TL settings, with the contact modulus filled in.
