@@ -31,6 +31,7 @@ pub mod restart;
 mod setup;
 pub mod simulation;
 pub mod solver;
+pub mod statics;
 pub mod timestep;
 pub mod total_lagrangian;
 
