@@ -9,15 +9,17 @@
 //! length between (round(length / dx) intervals); beyond the layers the lattice of [`Gear::particles`] keeps the
 //! nodes at least (layers + [`FITTED_LATTICE_OFFSET`]) dx from the outline.
 
-use crate::arc_length::ArcLength;
+mod dense;
+mod proximity;
+
 use crate::error::{mm, GearError};
 use crate::gear::{rotate, Gear};
-use crate::offset_curve::{cross, dist, dot, join_runs, place, sub, Curve};
+use crate::offset_curve::{dist, join_runs, place, sub, Curve};
 use crate::outline::Teeth;
 use crate::pair::Pose;
 use crate::particles::{GearParticles, Region, SurfaceLine};
-use std::collections::HashMap;
-use std::f64::consts::PI;
+use dense::{DenseOutline, Node};
+use proximity::{Grid, NearestNode, Taken};
 
 /// Most surface-fitted layers a model may have.
 pub const MAX_FITTED_LAYERS: usize = 8;
@@ -33,266 +35,7 @@ pub const FITTED_MIN_DISTANCE: f64 = 0.6;
 /// Dense samples of the outline per particle spacing.
 const SAMPLES_PER_SPACING: f64 = 16.0;
 
-/// Parameter samples per curve piece for its arc length.
-const LENGTH_SAMPLES: usize = 256;
-
-/// A point of the exact outline with its outward unit normal.
-#[derive(Debug, Clone, Copy)]
-struct Node {
-    p: [f64; 2],
-    n: [f64; 2],
-}
-
-/// A point of the circle of `radius` at polar angle psi from +y towards +x, with its radial normal.
-fn circle_node(radius: f64, psi: f64) -> Node {
-    let (s, c) = psi.sin_cos();
-    Node {
-        p: [radius * s, radius * c],
-        n: [s, c],
-    }
-}
-
-/// Samples `f` on [t0, t1] with both ends, evenly in arc length, at most `h` apart.
-fn sample_curve(f: impl Fn(f64) -> Node, t0: f64, t1: f64, h: f64) -> Vec<Node> {
-    let table = ArcLength::new(|t| f(t).p, t0, t1, LENGTH_SAMPLES);
-    let total = table.total();
-    let n = ((total / h).ceil() as usize).max(1);
-    (0..=n)
-        .map(|k| f(table.parameter_at(total * k as f64 / n as f64)))
-        .collect()
-}
-
-/// Sample points in a uniform grid of square cells, for "is any point closer than r" queries.
-struct Grid {
-    lo: [f64; 2],
-    cell: f64,
-    dims: [usize; 2],
-    start: Vec<u32>,
-    items: Vec<[f64; 2]>,
-}
-
-impl Grid {
-    /// Cells of `cell` (enlarged to keep at most 2048 cells a side).
-    fn new(points: &[[f64; 2]], cell: f64) -> Grid {
-        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for p in points {
-            for d in 0..2 {
-                lo[d] = lo[d].min(p[d]);
-                hi[d] = hi[d].max(p[d]);
-            }
-        }
-        let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
-        let cell = cell.max(extent / 2048.0);
-        let dims = [0, 1].map(|d| ((hi[d] - lo[d]) / cell).floor() as usize + 1);
-        let mut grid = Grid {
-            lo,
-            cell,
-            dims,
-            start: vec![0; dims[0] * dims[1] + 1],
-            items: vec![[0.0; 2]; points.len()],
-        };
-        let index: Vec<usize> = points.iter().map(|&p| grid.index(p)).collect();
-        for &c in &index {
-            grid.start[c + 1] += 1;
-        }
-        for c in 0..dims[0] * dims[1] {
-            grid.start[c + 1] += grid.start[c];
-        }
-        let mut fill = grid.start.clone();
-        for (p, &c) in points.iter().zip(&index) {
-            grid.items[fill[c] as usize] = *p;
-            fill[c] += 1;
-        }
-        grid
-    }
-
-    fn coord(&self, v: f64, d: usize) -> usize {
-        (((v - self.lo[d]) / self.cell).floor().max(0.0) as usize).min(self.dims[d] - 1)
-    }
-
-    fn index(&self, p: [f64; 2]) -> usize {
-        self.coord(p[1], 1) * self.dims[0] + self.coord(p[0], 0)
-    }
-
-    /// Whether a point lies closer than `r` to `q`.
-    fn any_closer(&self, q: [f64; 2], r: f64) -> bool {
-        let r2 = r * r;
-        let (x0, x1) = (self.coord(q[0] - r, 0), self.coord(q[0] + r, 0));
-        let (y0, y1) = (self.coord(q[1] - r, 1), self.coord(q[1] + r, 1));
-        for cy in y0..=y1 {
-            let row = cy * self.dims[0];
-            let (a, b) = (
-                self.start[row + x0] as usize,
-                self.start[row + x1 + 1] as usize,
-            );
-            for p in &self.items[a..b] {
-                let (ex, ey) = (p[0] - q[0], p[1] - q[1]);
-                if ex * ex + ey * ey < r2 {
-                    return true;
-                }
-            }
-        }
-        false
-    }
-}
-
-/// The outer outline of the modelled teeth, gear frame, counter-clockwise, as smooth pieces sampled densely.
-struct DenseOutline {
-    pieces: Vec<Vec<Node>>,
-    /// All teeth: the pieces close up.
-    closed: bool,
-    /// Sector: unit directions of the first and last radial cut, and the angle between them (counter-clockwise).
-    cuts: Option<([f64; 2], [f64; 2], f64)>,
-}
-
-impl DenseOutline {
-    /// Whether `q` lies in the sector's wedge (always for a whole gear).
-    fn in_wedge(&self, q: [f64; 2]) -> bool {
-        match self.cuts {
-            None => true,
-            Some((c0, _, span)) => {
-                let eps = 1e-12;
-                let mut theta = cross(c0, q).atan2(dot(c0, q));
-                if theta < -eps {
-                    theta += 2.0 * PI;
-                }
-                theta >= -eps && theta <= span + eps
-            }
-        }
-    }
-
-    /// Distance from `q` to the nearer radial cut (a ray from the centre); infinite for a whole gear.
-    fn cut_distance(&self, q: [f64; 2]) -> f64 {
-        self.cuts.map_or(f64::INFINITY, |(c0, c1, _)| {
-            let ray = |c: [f64; 2]| {
-                if dot(c, q) > 0.0 {
-                    cross(c, q).abs()
-                } else {
-                    q[0].hypot(q[1])
-                }
-            };
-            ray(c0).min(ray(c1))
-        })
-    }
-
-    /// Points of the curve offset inwards by `d`, in order, with a fan of normals (points at most `h` apart)
-    /// across every concave corner.
-    fn offset(&self, d: f64, h: f64) -> Vec<[f64; 2]> {
-        let mut out = Vec::new();
-        let count = self.pieces.len();
-        for (i, piece) in self.pieces.iter().enumerate() {
-            let prev = if i > 0 {
-                self.pieces[i - 1].last()
-            } else if self.closed {
-                self.pieces[count - 1].last()
-            } else {
-                None
-            };
-            let skip = match prev {
-                Some(end) => {
-                    let next = piece[0].n;
-                    let turn = cross(end.n, next).atan2(dot(end.n, next));
-                    if turn < -1e-12 {
-                        let steps = ((turn.abs() * d / h).ceil() as usize).max(1);
-                        for s in 1..steps {
-                            let n = rotate(end.n, turn * s as f64 / steps as f64);
-                            out.push([end.p[0] - d * n[0], end.p[1] - d * n[1]]);
-                        }
-                    }
-                    1
-                }
-                None => 0,
-            };
-            for node in &piece[skip.min(piece.len())..] {
-                out.push([node.p[0] - d * node.n[0], node.p[1] - d * node.n[1]]);
-            }
-        }
-        out
-    }
-}
-
 impl Gear {
-    /// The exact outer outline of `teeth` (root lands, fillets, involutes, tips), samples at most `h` apart.
-    fn dense_outline(&self, teeth: Teeth, h: f64) -> DenseOutline {
-        let z = self.teeth();
-        let (first, count) = match teeth {
-            Teeth::All => (0i64, z as i64),
-            Teeth::Sector(k) => (-(((k - 1) / 2) as i64), k as i64),
-        };
-        let tau = 2.0 * PI / z as f64;
-        let (r_f, r_a) = (self.root_radius(), self.tip_radius());
-        let (b0, b1) = self.fillet_range();
-        let (d0, d1) = self.involute_roll_range();
-        let fillet = |beta: f64| {
-            let c = self.fillet_point(beta);
-            Node {
-                p: c.p,
-                n: c.normal,
-            }
-        };
-        let involute = |d: f64| {
-            let c = self.involute_point(d);
-            Node {
-                p: c.p,
-                n: c.normal,
-            }
-        };
-        let mirror = |v: &[Node]| -> Vec<Node> {
-            v.iter()
-                .rev()
-                .map(|c| Node {
-                    p: [-c.p[0], c.p[1]],
-                    n: [-c.n[0], c.n[1]],
-                })
-                .collect()
-        };
-        let right_fillet = sample_curve(fillet, b0, b1, h);
-        let right_involute = sample_curve(involute, d0, d1, h);
-        let root_psi = right_fillet[0].p[0].atan2(right_fillet[0].p[1]);
-        let tip_psi = right_involute[right_involute.len() - 1].p[0]
-            .atan2(right_involute[right_involute.len() - 1].p[1]);
-        let arc = |radius: f64, psi0: f64, psi1: f64| {
-            sample_curve(|psi| circle_node(radius, psi), psi0, psi1, h)
-        };
-        let cell = [
-            arc(r_f, tau / 2.0, root_psi),
-            right_fillet.clone(),
-            right_involute.clone(),
-            arc(r_a, tip_psi, -tip_psi),
-            mirror(&right_involute),
-            mirror(&right_fillet),
-            arc(r_f, -root_psi, -tau / 2.0),
-        ];
-        let mut pieces = Vec::with_capacity(cell.len() * count as usize);
-        for j in first..first + count {
-            let turn = j as f64 * tau;
-            for piece in &cell {
-                pieces.push(
-                    piece
-                        .iter()
-                        .map(|c| Node {
-                            p: rotate(c.p, turn),
-                            n: rotate(c.n, turn),
-                        })
-                        .collect(),
-                );
-            }
-        }
-        let cuts = match teeth {
-            Teeth::All => None,
-            Teeth::Sector(_) => {
-                let c0 = rotate([0.0, 1.0], (first as f64 - 0.5) * tau);
-                let span = count as f64 * tau;
-                Some((c0, rotate(c0, span), span))
-            }
-        };
-        DenseOutline {
-            pieces,
-            closed: matches!(teeth, Teeth::All),
-            cuts,
-        }
-    }
-
     /// Particles in `layers` layers that follow the outer outline of `teeth`, over the square lattice of
     /// [`Gear::particles`] inside them; placed by `pose`. Same regions, spacing and area per particle (dx^2) as
     /// [`Gear::particles`]; `layers = 0` is [`Gear::particles`] itself.
@@ -428,22 +171,8 @@ impl Gear {
     ) -> Result<GearParticles, GearError> {
         let lattice = self.particles(teeth, rim_depth, hold_depth, dx, pose)?;
         let graded = spacings.iter().any(|&s| s != dx);
-        let s_a = self.tip_thickness();
-        let by_tip = ((s_a / dx - 1.0) / 2.0).floor().max(0.0) as usize;
-        let by_rim = ((rim_depth / dx + 1e-9).floor() as usize).saturating_sub(1);
-        if !graded && (spacings.len() > by_tip || spacings.len() > by_rim) {
-            return Err(GearError::parameter(
-                "layers",
-                spacings.len().to_string(),
-                format!(
-                    "the tip land ({}) must hold 2 layers + 1 spacings and the rim ({}) layers + 1 at spacing {}; \
-                     at most {} layers",
-                    mm(s_a),
-                    mm(rim_depth),
-                    mm(dx),
-                    by_tip.min(by_rim)
-                ),
-            ));
+        if !graded {
+            self.check_uniform_layers(spacings.len(), rim_depth, dx)?;
         }
         let s_min = spacings.iter().cloned().fold(dx, f64::min);
         let h = s_min / SAMPLES_PER_SPACING;
@@ -452,70 +181,21 @@ impl Gear {
         let samples: Vec<[f64; 2]> = nodes.iter().map(|c| c.p).collect();
         let grid = Grid::new(&samples, dx);
         let nearest = NearestNode::new(&nodes, dx);
-        let to_gear = |q: [f64; 2]| rotate(sub(q, pose.centre), -pose.rotation);
-        let s_0 = spacings[0];
-        // Pins in the gear frame, with their offsets onto layer 0.
-        let pins: Vec<([f64; 2], Node)> = pins
-            .iter()
-            .filter_map(|&p| {
-                let g = to_gear(p);
-                let n = nodes[nearest.index(g)?].n;
-                Some((
-                    [g[0] - 0.5 * s_0 * n[0], g[1] - 0.5 * s_0 * n[1]],
-                    Node { p: g, n },
-                ))
-            })
-            .collect();
-
-        // Depth of each layer's centre line; the uniform model keeps its exact (k + 1/2) dx.
-        let depths: Vec<f64> = if graded {
-            let mut above = 0.0;
-            spacings
-                .iter()
-                .map(|&s| {
-                    let d = above + 0.5 * s;
-                    above += s;
-                    d
-                })
-                .collect()
-        } else {
-            (0..spacings.len()).map(|k| (k as f64 + 0.5) * dx).collect()
+        let root_radius = self.root_radius();
+        let mut fitting = Fitting {
+            outline: &outline,
+            grid: &grid,
+            nearest: &nearest,
+            pins: Vec::new(),
+            pose,
+            spacings,
+            dx,
+            graded,
+            root_radius,
+            hold_radius: root_radius - rim_depth + hold_depth,
         };
-        let band_depth = if graded {
-            spacings.iter().sum::<f64>()
-        } else {
-            spacings.len() as f64 * dx
-        };
-        let gap = FITTED_LATTICE_OFFSET * dx;
-        let deepest = spacings.len() - 1;
-
-        // (layer, curve of the layer, whether it closes, point, volume); curves numbered across layers.
-        let mut layer_points: Vec<(usize, usize, bool, [f64; 2], f64)> = Vec::new();
-        let mut curve_id = 0;
-        for (k, (&d, &s)) in depths.iter().zip(spacings).enumerate() {
-            let points = outline.offset(d, h);
-            let keep: Vec<bool> = points
-                .iter()
-                .map(|&q| outline.in_wedge(q) && !grid.any_closer(q, d * (1.0 - 1e-9)))
-                .collect();
-            let mut curves = join_runs(&points, &keep, outline.closed, s);
-            if k == 0 {
-                pin_corners(&mut curves, &pins, s);
-            }
-            let thickness = if k == deepest { s + gap } else { s };
-            for curve in curves {
-                for (q, share) in place(&curve, s) {
-                    let volume = if graded { thickness * share } else { dx * dx };
-                    layer_points.push((k, curve_id, curve.closed, q, volume));
-                }
-                curve_id += 1;
-            }
-        }
-
-        let r_f = self.root_radius();
-        let r_hold = r_f - rim_depth + hold_depth;
-        let keep_from = band_depth + gap;
-        let band = r_f - (band_depth + 2.0 * dx);
+        fitting.pins = fitting.pin_offsets(pins);
+        let layer_points = fitting.layer_points(h);
 
         let mut out = GearParticles {
             positions: Vec::with_capacity(lattice.positions.len() + layer_points.len()),
@@ -528,55 +208,234 @@ impl Gear {
             surface_lines: Vec::new(),
         };
         let mut taken = Taken::new(FITTED_MIN_DISTANCE * s_min);
-        let region = |radius: f64| {
-            if radius > r_f {
-                Region::Tooth
-            } else if radius < r_hold {
-                Region::RimCut
-            } else {
-                Region::Rim
+        out.surface_lines = fitting.push_layers(&mut out, &mut taken, &layer_points);
+        fitting.push_lattice(&mut out, &mut taken, &lattice);
+        Ok(out)
+    }
+
+    /// Refuses more uniform layers than the tip land (2 layers + 1 spacings) or the rim (layers + 1) hold.
+    fn check_uniform_layers(
+        &self,
+        layers: usize,
+        rim_depth: f64,
+        dx: f64,
+    ) -> Result<(), GearError> {
+        let s_a = self.tip_thickness();
+        let by_tip = ((s_a / dx - 1.0) / 2.0).floor().max(0.0) as usize;
+        let by_rim = ((rim_depth / dx + 1e-9).floor() as usize).saturating_sub(1);
+        if layers > by_tip || layers > by_rim {
+            return Err(GearError::parameter(
+                "layers",
+                layers.to_string(),
+                format!(
+                    "the tip land ({}) must hold 2 layers + 1 spacings and the rim ({}) layers + 1 at spacing {}; \
+                     at most {} layers",
+                    mm(s_a),
+                    mm(rim_depth),
+                    mm(dx),
+                    by_tip.min(by_rim)
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A point of a surface-fitted layer, before the least-distance rule admits it.
+struct LayerPoint {
+    layer: usize,
+    /// The curve of the layer it lies on, numbered across layers.
+    curve: usize,
+    /// Whether that curve closes on itself.
+    closed: bool,
+    q: [f64; 2],
+    volume: f64,
+}
+
+/// The layers of one fitted model being placed: the dense outline and its look-ups (gear frame), the pins with
+/// their offsets onto layer 0, the pose, the layers' spacings and the radii that bound the regions.
+struct Fitting<'a> {
+    outline: &'a DenseOutline,
+    grid: &'a Grid,
+    nearest: &'a NearestNode<'a>,
+    /// Pins in the gear frame: (offset onto layer 0, the pin on the outline with its normal).
+    pins: Vec<([f64; 2], Node)>,
+    pose: &'a Pose,
+    spacings: &'a [f64],
+    dx: f64,
+    /// Whether the spacings differ from `dx` (volumes per layer band then).
+    graded: bool,
+    root_radius: f64,
+    /// Radius below which the rim is held.
+    hold_radius: f64,
+}
+
+impl Fitting<'_> {
+    fn to_gear(&self, q: [f64; 2]) -> [f64; 2] {
+        rotate(sub(q, self.pose.centre), -self.pose.rotation)
+    }
+
+    /// The pins (placed frame) in the gear frame, each with its offset half a surface spacing inwards along the
+    /// normal of the nearest outline sample; pins with no sample near are dropped.
+    fn pin_offsets(&self, pins: &[[f64; 2]]) -> Vec<([f64; 2], Node)> {
+        let s_0 = self.spacings[0];
+        pins.iter()
+            .filter_map(|&p| {
+                let g = self.to_gear(p);
+                let n = self.nearest.node(g)?.n;
+                Some((
+                    [g[0] - 0.5 * s_0 * n[0], g[1] - 0.5 * s_0 * n[1]],
+                    Node { p: g, n },
+                ))
+            })
+            .collect()
+    }
+
+    /// Depth of each layer's centre line; the uniform model keeps its exact (k + 1/2) dx.
+    fn depths(&self) -> Vec<f64> {
+        if self.graded {
+            let mut above = 0.0;
+            self.spacings
+                .iter()
+                .map(|&s| {
+                    let d = above + 0.5 * s;
+                    above += s;
+                    d
+                })
+                .collect()
+        } else {
+            (0..self.spacings.len())
+                .map(|k| (k as f64 + 0.5) * self.dx)
+                .collect()
+        }
+    }
+
+    /// Depth of the band of all layers below the outline.
+    fn band_depth(&self) -> f64 {
+        if self.graded {
+            self.spacings.iter().sum::<f64>()
+        } else {
+            self.spacings.len() as f64 * self.dx
+        }
+    }
+
+    /// Gap between the deepest layer's band and the lattice.
+    fn gap(&self) -> f64 {
+        FITTED_LATTICE_OFFSET * self.dx
+    }
+
+    /// The points of every layer, outermost first: the offset of the outline at the layer's depth, trimmed where
+    /// it comes closer to the outline than that depth or leaves the sector, joined into curves (layer 0 with its
+    /// pins as corners) and sampled at the layer's spacing. Offsets sampled at most `h` apart.
+    fn layer_points(&self, h: f64) -> Vec<LayerPoint> {
+        let gap = self.gap();
+        let deepest = self.spacings.len() - 1;
+        let mut layer_points = Vec::new();
+        let mut curve_id = 0;
+        for (k, (&d, &s)) in self.depths().iter().zip(self.spacings).enumerate() {
+            let points = self.outline.offset(d, h);
+            let keep: Vec<bool> = points
+                .iter()
+                .map(|&q| self.outline.in_wedge(q) && !self.grid.any_closer(q, d * (1.0 - 1e-9)))
+                .collect();
+            let mut curves = join_runs(&points, &keep, self.outline.closed, s);
+            if k == 0 {
+                pin_corners(&mut curves, &self.pins, s);
             }
-        };
+            let thickness = if k == deepest { s + gap } else { s };
+            for curve in curves {
+                for (q, share) in place(&curve, s) {
+                    let volume = if self.graded {
+                        thickness * share
+                    } else {
+                        self.dx * self.dx
+                    };
+                    layer_points.push(LayerPoint {
+                        layer: k,
+                        curve: curve_id,
+                        closed: curve.closed,
+                        q,
+                        volume,
+                    });
+                }
+                curve_id += 1;
+            }
+        }
+        layer_points
+    }
+
+    fn region(&self, radius: f64) -> Region {
+        if radius > self.root_radius {
+            Region::Tooth
+        } else if radius < self.hold_radius {
+            Region::RimCut
+        } else {
+            Region::Rim
+        }
+    }
+
+    /// Adds the layer points that `taken` admits to `out`, placed; returns the surface lines of layer 0, through
+    /// the feet of its particles on the outline (the pin itself for a pinned particle).
+    fn push_layers(
+        &self,
+        out: &mut GearParticles,
+        taken: &mut Taken,
+        points: &[LayerPoint],
+    ) -> Vec<SurfaceLine> {
+        let s_0 = self.spacings[0];
         let mut lines: Vec<(usize, SurfaceLine)> = Vec::new();
-        for &(k, curve, closed, q, volume) in &layer_points {
-            if !taken.admit(q, spacings[k]) {
+        for point in points {
+            let (k, q) = (point.layer, point.q);
+            if !taken.admit(q, self.spacings[k]) {
                 continue;
             }
             if k == 0 {
-                let foot = match pins
+                let foot = match self
+                    .pins
                     .iter()
                     .find(|(offset, _)| dist(*offset, q) < 1e-9 * s_0)
                 {
                     Some((_, pin)) => *pin,
-                    None => nearest.foot(q),
+                    None => self.nearest.foot(q),
                 };
-                if lines.last().map(|l| l.0) != Some(curve) {
+                if lines.last().map(|l| l.0) != Some(point.curve) {
                     lines.push((
-                        curve,
+                        point.curve,
                         SurfaceLine {
                             particles: Vec::new(),
                             points: Vec::new(),
                             normals: Vec::new(),
-                            closed,
+                            closed: point.closed,
                         },
                     ));
                 }
                 let line = &mut lines.last_mut().expect("a line").1;
                 line.particles.push(out.positions.len());
-                line.points.push(pose.apply(foot.p));
-                line.normals.push(pose.apply_vector(foot.n));
+                line.points.push(self.pose.apply(foot.p));
+                line.normals.push(self.pose.apply_vector(foot.n));
             }
-            out.positions.push(pose.apply(q));
-            out.region.push(region(q[0].hypot(q[1])));
+            out.positions.push(self.pose.apply(q));
+            out.region.push(self.region(q[0].hypot(q[1])));
             out.on_surface
-                .push(k == 0 || outline.cut_distance(q) < 0.8 * spacings[k]);
-            out.volumes.push(volume);
-            out.spacings.push(spacings[k]);
+                .push(k == 0 || self.outline.cut_distance(q) < 0.8 * self.spacings[k]);
+            out.volumes.push(point.volume);
+            out.spacings.push(self.spacings[k]);
         }
+        lines.into_iter().map(|(_, l)| l).collect()
+    }
+
+    /// Adds the lattice nodes kept clear of the layers: at least the band depth plus the gap from the outline,
+    /// and, near the band, admitted by `taken`.
+    fn push_lattice(&self, out: &mut GearParticles, taken: &mut Taken, lattice: &GearParticles) {
+        let dx = self.dx;
+        let band_depth = self.band_depth();
+        let r_f = self.root_radius;
+        let keep_from = band_depth + self.gap();
+        let band = r_f - (band_depth + 2.0 * dx);
         for (idx, &placed) in lattice.positions.iter().enumerate() {
-            let q = to_gear(placed);
+            let q = self.to_gear(placed);
             let radius = q[0].hypot(q[1]);
-            if radius >= r_f - keep_from && grid.any_closer(q, keep_from) {
+            if radius >= r_f - keep_from && self.grid.any_closer(q, keep_from) {
                 continue;
             }
             if radius >= band && !taken.admit(q, dx) {
@@ -588,8 +447,6 @@ impl Gear {
             out.volumes.push(dx * dx);
             out.spacings.push(dx);
         }
-        out.surface_lines = lines.into_iter().map(|(_, l)| l).collect();
-        Ok(out)
     }
 }
 
@@ -632,49 +489,6 @@ pub fn graded_layer_spacings(
     Ok(out)
 }
 
-/// The particles admitted so far, bucketed by cell, for the least-distance rule of the fitted models: a new
-/// particle of spacing s is refused when an earlier one of spacing s' lies closer than
-/// [`FITTED_MIN_DISTANCE`] min(s, s').
-struct Taken {
-    cell: f64,
-    /// Per cell: the particles admitted, each with its spacing.
-    buckets: HashMap<(i64, i64), Vec<SpacedPoint>>,
-}
-
-/// A point and the particle spacing there.
-type SpacedPoint = ([f64; 2], f64);
-
-impl Taken {
-    /// `cell`: [`FITTED_MIN_DISTANCE`] times the smallest spacing of the model.
-    fn new(cell: f64) -> Self {
-        Taken {
-            cell,
-            buckets: HashMap::new(),
-        }
-    }
-
-    fn admit(&mut self, q: [f64; 2], spacing: f64) -> bool {
-        let key = (
-            (q[0] / self.cell).floor() as i64,
-            (q[1] / self.cell).floor() as i64,
-        );
-        let reach = ((FITTED_MIN_DISTANCE * spacing / self.cell).ceil() as i64).max(1);
-        for ix in key.0 - reach..=key.0 + reach {
-            for iy in key.1 - reach..=key.1 + reach {
-                if let Some(v) = self.buckets.get(&(ix, iy)) {
-                    if v.iter()
-                        .any(|&(p, s)| dist(p, q) < FITTED_MIN_DISTANCE * s.min(spacing))
-                    {
-                        return false;
-                    }
-                }
-            }
-        }
-        self.buckets.entry(key).or_default().push((q, spacing));
-        true
-    }
-}
-
 /// Makes the point of the curves nearest to each pin's offset (within a spacing; one point of one curve) that
 /// offset exactly, and a corner, so that [`place`] puts a particle on it.
 fn pin_corners(curves: &mut [Curve], pins: &[([f64; 2], Node)], dx: f64) {
@@ -696,103 +510,5 @@ fn pin_corners(curves: &mut [Curve], pins: &[([f64; 2], Node)], dx: f64) {
                 curves[c].corner[i] = true;
             }
         }
-    }
-}
-
-/// The dense outline samples bucketed by cell, for the sample nearest to a point.
-struct NearestNode<'a> {
-    nodes: &'a [Node],
-    cell: f64,
-    buckets: HashMap<(i64, i64), Vec<usize>>,
-}
-
-impl<'a> NearestNode<'a> {
-    fn new(nodes: &'a [Node], cell: f64) -> Self {
-        let mut buckets: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
-        for (i, n) in nodes.iter().enumerate() {
-            buckets
-                .entry((
-                    (n.p[0] / cell).floor() as i64,
-                    (n.p[1] / cell).floor() as i64,
-                ))
-                .or_default()
-                .push(i);
-        }
-        NearestNode {
-            nodes,
-            cell,
-            buckets,
-        }
-    }
-
-    /// Index of the sample nearest to `q` (searching rings of cells outwards until one is found and the ring
-    /// beyond cannot hold a nearer one); `None` if no sample lies within 64 cells.
-    fn index(&self, q: [f64; 2]) -> Option<usize> {
-        let key = (
-            (q[0] / self.cell).floor() as i64,
-            (q[1] / self.cell).floor() as i64,
-        );
-        let mut best = (usize::MAX, f64::INFINITY);
-        for ring in 0i64..64 {
-            for ix in key.0 - ring..=key.0 + ring {
-                for iy in key.1 - ring..=key.1 + ring {
-                    if (ix - key.0).abs() != ring && (iy - key.1).abs() != ring {
-                        continue;
-                    }
-                    for &i in self
-                        .buckets
-                        .get(&(ix, iy))
-                        .map_or(&[][..], |v| v.as_slice())
-                    {
-                        let d = dist(self.nodes[i].p, q);
-                        if d < best.1 || (d == best.1 && i < best.0) {
-                            best = (i, d);
-                        }
-                    }
-                }
-            }
-            if best.0 != usize::MAX && best.1 <= ring as f64 * self.cell {
-                break;
-            }
-        }
-        (best.0 != usize::MAX).then_some(best.0)
-    }
-
-    /// The foot of `q` on the outline: its projection on the nearest of the sample segments around the nearest
-    /// sample (two on either side, so that a corner, where two pieces share a point, is seen from both), with the
-    /// normal interpolated along that segment. `q` itself with a zero normal (refused by the solver) if no sample
-    /// is near.
-    fn foot(&self, q: [f64; 2]) -> Node {
-        let Some(s) = self.index(q) else {
-            return Node { p: q, n: [0.0; 2] };
-        };
-        let mut best = (f64::INFINITY, self.nodes[s]);
-        let last = self.nodes.len() - 1;
-        for k in s.saturating_sub(2)..(s + 2).min(last) {
-            let (a, b) = (self.nodes[k], self.nodes[k + 1]);
-            let t = sub(b.p, a.p);
-            let l2 = dot(t, t);
-            if l2 == 0.0 {
-                continue;
-            }
-            let w = (dot(sub(q, a.p), t) / l2).clamp(0.0, 1.0);
-            let p = [a.p[0] + w * t[0], a.p[1] + w * t[1]];
-            let d = dist(p, q);
-            if d < best.0 {
-                let n = [
-                    (1.0 - w) * a.n[0] + w * b.n[0],
-                    (1.0 - w) * a.n[1] + w * b.n[1],
-                ];
-                let len = n[0].hypot(n[1]);
-                best = (
-                    d,
-                    Node {
-                        p,
-                        n: [n[0] / len, n[1] / len],
-                    },
-                );
-            }
-        }
-        best.1
     }
 }

@@ -138,6 +138,79 @@ fn zero_backlash_pressure_angle(g1: &Gear, g2: &Gear) -> f64 {
     inv_inverse(inv(g1.pressure_angle()) + (s / m - std::f64::consts::PI) / z)
 }
 
+/// Refuses two gears that cannot mesh at all: different modules or pressure angles.
+fn check_mates(driver: &Gear, driven: &Gear) -> Result<(), GearError> {
+    let m = driver.module();
+    if (driven.module() - m).abs() > 1e-12 * m {
+        return Err(pair_error(
+            "module",
+            format!("{} and {}", metres(m), metres(driven.module())),
+            "the two gears of a pair need the same module",
+        ));
+    }
+    if (driven.pressure_angle() - driver.pressure_angle()).abs() > 1e-12 {
+        return Err(pair_error(
+            "pressure_angle_deg",
+            format!(
+                "{} and {}",
+                driver.pressure_angle().to_degrees(),
+                driven.pressure_angle().to_degrees()
+            ),
+            "the two gears of a pair need the same pressure angle",
+        ));
+    }
+    Ok(())
+}
+
+/// Roll length of the involute from the base circle to the tip circle.
+fn tip_roll(g: &Gear) -> f64 {
+    (g.tip_radius().powi(2) - g.base_radius().powi(2)).sqrt()
+}
+
+/// Refuses tips that interfere with the mate's fillet (the path of contact, of length `line` from T1 to T2 less
+/// the tips' rolls, leaving an involute below its form radius) or cut the mate's root circle at centre distance
+/// `a_w`.
+fn check_tips(driver: &Gear, driven: &Gear, a_w: f64, line: f64) -> Result<(), GearError> {
+    let form_roll = |g: &Gear| {
+        (g.form_radius().powi(2) - g.base_radius().powi(2))
+            .max(0.0)
+            .sqrt()
+    };
+    for (name, mate, gear, which) in [
+        ("driven", driven, driver, "driver"),
+        ("driver", driver, driven, "driven"),
+    ] {
+        let reach = line - tip_roll(mate);
+        if reach < form_roll(gear) {
+            let radius = gear.base_radius().hypot(reach.max(0.0));
+            return Err(pair_error(
+                    "profile_shift",
+                    format!("{} and {}", driver.profile_shift(), driven.profile_shift()),
+                    format!(
+                        "interference: the {name} gear's tip meets the {which} tooth {}, below its form radius {} \
+                         (the fillet); raise the {which}'s profile shift",
+                        if reach > 0.0 { format!("at radius {}", mm(radius)) } else { "inside its base circle".to_string() },
+                        mm(gear.form_radius())
+                    ),
+                ));
+        }
+    }
+    for (gear, mate, which) in [(driver, driven, "driver"), (driven, driver, "driven")] {
+        let clearance = a_w - gear.tip_radius() - mate.root_radius();
+        if clearance < 0.0 {
+            return Err(pair_error(
+                "center_distance",
+                metres(a_w),
+                format!(
+                    "the {which}'s tip circle cuts the mate's root circle by {}",
+                    mm(-clearance)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 impl GearPair {
     /// Mounts `driver` and `driven` as `spec` says.
     ///
@@ -146,25 +219,8 @@ impl GearPair {
     /// mate's fillet, i.e. the path of contact leaving either involute below its form radius); a tip that hits the
     /// mate's root circle.
     pub fn new(driver: Gear, driven: Gear, spec: PairSpec) -> Result<GearPair, GearError> {
+        check_mates(&driver, &driven)?;
         let m = driver.module();
-        if (driven.module() - m).abs() > 1e-12 * m {
-            return Err(pair_error(
-                "module",
-                format!("{} and {}", metres(m), metres(driven.module())),
-                "the two gears of a pair need the same module",
-            ));
-        }
-        if (driven.pressure_angle() - driver.pressure_angle()).abs() > 1e-12 {
-            return Err(pair_error(
-                "pressure_angle_deg",
-                format!(
-                    "{} and {}",
-                    driver.pressure_angle().to_degrees(),
-                    driven.pressure_angle().to_degrees()
-                ),
-                "the two gears of a pair need the same pressure angle",
-            ));
-        }
         let j = spec.backlash;
         if !(j.is_finite() && j >= 0.0) {
             return Err(pair_error("backlash", metres(j), "must be 0 or above"));
@@ -213,9 +269,8 @@ impl GearPair {
             ));
         }
         let backlash = backlash.max(0.0);
-        let roll = |g: &Gear| (g.tip_radius().powi(2) - g.base_radius().powi(2)).sqrt();
         let line = a_w * a_w_angle.sin();
-        let contact_ratio = (roll(&driver) + roll(&driven) - line) / driver.base_pitch();
+        let contact_ratio = (tip_roll(&driver) + tip_roll(&driven) - line) / driver.base_pitch();
         if contact_ratio.is_nan() || contact_ratio < 1.0 {
             return Err(pair_error(
                 "contact_ratio",
@@ -224,43 +279,7 @@ impl GearPair {
                  tips raise it)",
             ));
         }
-        let form_roll = |g: &Gear| {
-            (g.form_radius().powi(2) - g.base_radius().powi(2))
-                .max(0.0)
-                .sqrt()
-        };
-        for (name, mate, gear, which) in [
-            ("driven", &driven, &driver, "driver"),
-            ("driver", &driver, &driven, "driven"),
-        ] {
-            let reach = line - roll(mate);
-            if reach < form_roll(gear) {
-                let radius = gear.base_radius().hypot(reach.max(0.0));
-                return Err(pair_error(
-                    "profile_shift",
-                    format!("{} and {}", driver.profile_shift(), driven.profile_shift()),
-                    format!(
-                        "interference: the {name} gear's tip meets the {which} tooth {}, below its form radius {} \
-                         (the fillet); raise the {which}'s profile shift",
-                        if reach > 0.0 { format!("at radius {}", mm(radius)) } else { "inside its base circle".to_string() },
-                        mm(gear.form_radius())
-                    ),
-                ));
-            }
-        }
-        for (gear, mate, which) in [(&driver, &driven, "driver"), (&driven, &driver, "driven")] {
-            let clearance = a_w - gear.tip_radius() - mate.root_radius();
-            if clearance < 0.0 {
-                return Err(pair_error(
-                    "center_distance",
-                    metres(a_w),
-                    format!(
-                        "the {which}'s tip circle cuts the mate's root circle by {}",
-                        mm(-clearance)
-                    ),
-                ));
-            }
-        }
+        check_tips(&driver, &driven, a_w, line)?;
         Ok(GearPair {
             driver,
             driven,
@@ -320,10 +339,9 @@ impl GearPair {
     pub fn roll_angle_range(&self) -> (f64, f64) {
         let r_b1 = self.driver.base_radius();
         let line = self.centre_distance * self.working_pressure_angle.sin();
-        let roll = |g: &Gear| (g.tip_radius().powi(2) - g.base_radius().powi(2)).sqrt();
         (
-            (line - roll(&self.driven)) / r_b1,
-            roll(&self.driver) / r_b1,
+            (line - tip_roll(&self.driven)) / r_b1,
+            tip_roll(&self.driver) / r_b1,
         )
     }
 
