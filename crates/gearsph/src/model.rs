@@ -2,8 +2,8 @@
 //! lattice), initial and boundary conditions, probes, and the solver settings. One validated conversion.
 
 use crate::case::{
-    Case, ContactChoice, ContactPointChoice, Correction, DrivenFixed, FormulationChoice, GearPairSpec, Inertia,
-    ProbeFollow, StressRate, TeethModelled,
+    Case, ContactChoice, ContactPointChoice, Correction, DrivenFixed, FormulationChoice,
+    GearPairSpec, Inertia, ProbeFollow, StressRate, TeethModelled,
 };
 use crate::{AppError, AppResult};
 use sph::equations::artificial_stress::ArtificialStress;
@@ -205,7 +205,9 @@ pub fn total_lagrangian_settings(case: &Case) -> Option<TlSettings> {
 /// [`total_lagrangian_settings`] and gets `penalty: None` here.
 pub fn solver_settings(case: &Case) -> AppResult<SolverSettings> {
     let s = &case.solver;
-    if s.formulation == FormulationChoice::TotalLagrangian && s.contact == ContactChoice::KernelRadius {
+    if s.formulation == FormulationChoice::TotalLagrangian
+        && s.contact == ContactChoice::KernelRadius
+    {
         return Err(AppError::bad_input(
             "solver.formulation = \"total_lagrangian\" with solver.contact = \"kernel_radius\": the \
              total-Lagrangian formulation's contact is \"penalty\"; set solver.contact = \"penalty\"",

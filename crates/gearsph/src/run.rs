@@ -20,7 +20,7 @@ use sph::diagnostics::{contact_width, min_interbody_distance};
 use sph::particles::Particles;
 use sph::total_lagrangian::checkpoint::TlCheckpoint;
 use sph::total_lagrangian::TotalLagrangianSolver;
-use sph::{CubicSpline, Kernel, Simulation, UpdatedLagrangianSolver, SphError, WendlandC2};
+use sph::{CubicSpline, Kernel, Simulation, SphError, UpdatedLagrangianSolver, WendlandC2};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;

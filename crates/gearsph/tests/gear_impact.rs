@@ -125,8 +125,11 @@ fn contact_starts_when_the_gap_closes() {
     )
     .unwrap();
     let model = gearsph::model::build::<2>(&case).unwrap();
-    let mut s =
-        UpdatedLagrangianSolver::<CubicSpline, 2>::new(model.settings.clone(), model.bodies.clone()).unwrap();
+    let mut s = UpdatedLagrangianSolver::<CubicSpline, 2>::new(
+        model.settings.clone(),
+        model.bodies.clone(),
+    )
+    .unwrap();
     let mut onset = None;
     let mut dt = 0.0;
     while s.time() < case.solver.end_time {
@@ -167,8 +170,11 @@ fn gears_never_interpenetrate() {
     .unwrap();
     let model = gearsph::model::build::<2>(&case).unwrap();
     let dx = case.discretization.spacing;
-    let mut s =
-        UpdatedLagrangianSolver::<CubicSpline, 2>::new(model.settings.clone(), model.bodies.clone()).unwrap();
+    let mut s = UpdatedLagrangianSolver::<CubicSpline, 2>::new(
+        model.settings.clone(),
+        model.bodies.clone(),
+    )
+    .unwrap();
     let mut closest = f64::INFINITY;
     while s.time() < case.solver.end_time {
         Simulation::step(&mut s).unwrap();

@@ -2,8 +2,8 @@
 //! the resolved case and the outputs all use.
 
 use super::{
-    ContactChoice, Correction, DrivenFixed, FormulationChoice, KernelChoice, Plane, ProbeFollow, Scheme,
-    StressRate,
+    ContactChoice, Correction, DrivenFixed, FormulationChoice, KernelChoice, Plane, ProbeFollow,
+    Scheme, StressRate,
 };
 
 /// A value a case key names: `CHOICES` lists every value with its name in case files.

@@ -255,7 +255,9 @@ pub(super) fn validate(case: &Case, tainted: &[bool]) -> Vec<Problem> {
         }
     }
     graded_surfaces(&mut c, case);
-    if s.formulation == FormulationChoice::TotalLagrangian && s.contact == ContactChoice::KernelRadius {
+    if s.formulation == FormulationChoice::TotalLagrangian
+        && s.contact == ContactChoice::KernelRadius
+    {
         c.problems.push(Problem::with_value(
             "solver.contact",
             "\"kernel_radius\"",

@@ -11,8 +11,8 @@ use crate::run::{run_case, RunOptions};
 use crate::{AppError, AppResult};
 use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
 use sph::{
-    BodySetup, CubicSpline, ElasticMaterial, Simulation, UpdatedLagrangianSolver, SolverSettings, StressState,
-    Vector,
+    BodySetup, CubicSpline, ElasticMaterial, Simulation, SolverSettings, StressState,
+    UpdatedLagrangianSolver, Vector,
 };
 use std::time::Instant;
 
