@@ -63,6 +63,7 @@ impl Out {
     }
 }
 
+/// The whole case, section by section, after `header_comment` as `#` lines.
 pub(super) fn write(case: &Case, header_comment: &str) -> String {
     let mut o = Out {
         text: String::new(),
@@ -75,7 +76,22 @@ pub(super) fn write(case: &Case, header_comment: &str) -> String {
     }
     o.key("title", string(&case.title), "");
     let dim = case.dimension();
+    domain(&mut o, case, dim);
+    discretization(&mut o, &case.discretization);
+    solver(&mut o, &case.solver);
+    output(&mut o, &case.output);
+    materials(&mut o, &case.materials);
+    if let Some(g) = &case.gear_pair {
+        gear_pair(&mut o, g);
+    }
+    for b in &case.bodies {
+        body(&mut o, b, dim);
+    }
+    probes(&mut o, &case.probes, dim);
+    o.text
+}
 
+fn domain(o: &mut Out, case: &Case, dim: usize) {
     o.section("[domain]");
     o.key("dimension", dim.to_string(), "2 (plane) or 3");
     if case.domain.dimension == Dimension::Two {
@@ -85,8 +101,9 @@ pub(super) fn write(case: &Case, header_comment: &str) -> String {
         };
         o.key("plane", string(plane), "\"strain\" | \"stress\"");
     }
+}
 
-    let d = &case.discretization;
+fn discretization(o: &mut Out, d: &Discretization) {
     o.section("[discretization]");
     o.key("spacing", number(d.spacing), "m, particle spacing dx");
     o.key(
@@ -117,8 +134,9 @@ pub(super) fn write(case: &Case, header_comment: &str) -> String {
         number(d.grading),
         "largest ratio of neighbouring graded layer spacings",
     );
+}
 
-    let s = &case.solver;
+fn solver(o: &mut Out, s: &SolverSection) {
     o.section("[solver]");
     o.key("end_time", number(s.end_time), "s");
     o.key("cfl", number(s.cfl), "");
@@ -188,8 +206,9 @@ pub(super) fn write(case: &Case, header_comment: &str) -> String {
         ),
         "penalty contact; distance in dx",
     );
+}
 
-    let out = &case.output;
+fn output(o: &mut Out, out: &OutputSettings) {
     o.section("[output]");
     if let Some(dir) = &out.dir {
         o.key("dir", string(&dir.to_string_lossy()), "");
@@ -203,22 +222,20 @@ pub(super) fn write(case: &Case, header_comment: &str) -> String {
         .collect::<Vec<_>>()
         .join(", ");
     o.key("profile_times", format!("[{times}]"), "s");
+}
 
-    for m in &case.materials {
+fn materials(o: &mut Out, materials: &[Material]) {
+    for m in materials {
         o.section("[[material]]");
         o.key("name", string(&m.name), "");
         o.key("density", number(m.density), "kg/m^3");
         o.key("youngs_modulus", number(m.youngs_modulus), "Pa");
         o.key("poisson_ratio", number(m.poisson_ratio), "");
     }
+}
 
-    if let Some(g) = &case.gear_pair {
-        gear_pair(&mut o, g);
-    }
-    for b in &case.bodies {
-        body(&mut o, b, dim);
-    }
-    for p in &case.probes {
+fn probes(o: &mut Out, probes: &[ProbeSpec], dim: usize) {
+    for p in probes {
         o.section("[[probe]]");
         o.key("name", string(&p.name), "");
         o.key("position", point(p.position, dim), "m");
@@ -230,7 +247,6 @@ pub(super) fn write(case: &Case, header_comment: &str) -> String {
             ),
         }
     }
-    o.text
 }
 
 fn gear_pair(o: &mut Out, g: &GearPairSpec) {
