@@ -23,7 +23,7 @@ use crate::math::{Matrix, Real, Vector};
 use crate::motion::{Hub, HubState};
 use crate::neighbours::NeighbourList;
 use crate::particles::Particles;
-use crate::solver::{UpdatedLagrangianSolver, SolverSettings};
+use crate::solver::{SolverSettings, UpdatedLagrangianSolver};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 

@@ -33,4 +33,4 @@ pub use kernel::{CubicSpline, Kernel, WendlandC2};
 pub use material::{ElasticMaterial, StressState};
 pub use math::{Matrix, Real, Vector};
 pub use simulation::Simulation;
-pub use solver::{BodySetup, UpdatedLagrangianSolver, SolverSettings};
+pub use solver::{BodySetup, SolverSettings, UpdatedLagrangianSolver};

@@ -7,7 +7,8 @@ use sph::diagnostics::body_stats;
 use sph::neighbours::NeighbourList;
 use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver, DEFAULT_HOURGLASS};
 use sph::{
-    BodySetup, CubicSpline, ElasticMaterial, Kernel, Simulation, UpdatedLagrangianSolver, SolverSettings, Vector,
+    BodySetup, CubicSpline, ElasticMaterial, Kernel, Simulation, SolverSettings,
+    UpdatedLagrangianSolver, Vector,
 };
 
 type Tl = TotalLagrangianSolver<CubicSpline, 2>;

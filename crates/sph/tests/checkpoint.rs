@@ -8,7 +8,7 @@ use sph::checkpoint::{CheckpointError, SolverCheckpoint};
 use sph::particles::Particles;
 use sph::total_lagrangian::checkpoint::TlCheckpoint;
 use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
-use sph::{CubicSpline, UpdatedLagrangianSolver, SolverSettings, Vector};
+use sph::{CubicSpline, SolverSettings, UpdatedLagrangianSolver, Vector};
 
 type Ul = UpdatedLagrangianSolver<CubicSpline, 2>;
 type Tl = TotalLagrangianSolver<CubicSpline, 2>;

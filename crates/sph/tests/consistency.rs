@@ -4,7 +4,7 @@ mod common;
 
 use common::block;
 use sph::interpolate::interpolate;
-use sph::{CubicSpline, Matrix, UpdatedLagrangianSolver, SolverSettings, Vector};
+use sph::{CubicSpline, Matrix, SolverSettings, UpdatedLagrangianSolver, Vector};
 
 const DX: f64 = 1e-3;
 

@@ -11,7 +11,7 @@
 mod common;
 
 use common::cylinder_cap;
-use sph::{CubicSpline, ElasticMaterial, UpdatedLagrangianSolver, SolverSettings};
+use sph::{CubicSpline, ElasticMaterial, SolverSettings, UpdatedLagrangianSolver};
 
 const RHO_1: f64 = 14.365e-3;
 const RHO_2: f64 = 28.730e-3;

@@ -6,7 +6,9 @@ mod common;
 use common::{block, with_threads};
 use sph::diagnostics::body_stats;
 use sph::interpolate::interpolate;
-use sph::{CubicSpline, ElasticMaterial, UpdatedLagrangianSolver, SolverSettings, StressState, Vector};
+use sph::{
+    CubicSpline, ElasticMaterial, SolverSettings, StressState, UpdatedLagrangianSolver, Vector,
+};
 
 const DX: f64 = 0.125e-3;
 
