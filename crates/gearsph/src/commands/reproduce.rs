@@ -163,7 +163,12 @@ pub fn reproduce_command(a: &ReproduceArgs) -> AppResult<()> {
         }
         if !a.three_d && scheme.subdir == RECOMMENDED.subdir {
             let sector = runs.last().map(|r| &r.1);
-            report.push_str(&axes_section(a, &a.out.join("gears-on-axes"), sector)?);
+            report.push_str(&axes_section(
+                &a.set,
+                a.force,
+                &a.out.join("gears-on-axes"),
+                sector,
+            )?);
         }
     }
     if a.scheme == SchemeSelection::Both {

@@ -6,7 +6,6 @@
 //! `F = v_rel sqrt(k m_eq)`, `m_eq = J1 J2 / (J1 r_b2^2 + J2 r_b1^2)`, at a quarter period
 //! `(pi / 2) sqrt(m_eq / k)`.
 
-use super::reproduce::ReproduceArgs;
 use super::run_cmd::{command_line, embedded_case, print_result_line};
 use crate::case::{Case, ContactPointChoice};
 use crate::figures::{plot_lines, LinePlot, Series};
@@ -96,16 +95,18 @@ fn force_peak(r: &RunResult) -> (f64, f64) {
         })
 }
 
-/// Runs the gears-on-axes case into `out` and returns its report section; `sector` is the 240 rpm run of the
-/// free driver sector against the held rim (the recommended scheme), if it was run, for comparison.
+/// Runs the gears-on-axes case into `out` and returns its report section; `set`: the `--set` overrides of every
+/// run, `force`: overwrite existing outputs; `sector` is the 240 rpm run of the free driver sector against the
+/// held rim (the recommended scheme), if it was run, for comparison.
 pub fn axes_section(
-    a: &ReproduceArgs,
+    set: &[String],
+    force: bool,
     out: &Path,
     sector: Option<&RunResult>,
 ) -> AppResult<String> {
     // Three teeth per gear: a one-tooth sector held at its radial cuts is stiffer than a tooth of the whole gear.
     let mut overrides = vec!["gear_pair.teeth=3".to_string()];
-    overrides.extend(a.set.iter().cloned());
+    overrides.extend(set.iter().cloned());
     let probe = embedded_case("gears-on-axes", &overrides)?;
     let lumped = lumped_impact(&probe)?;
     let end = RUN_QUARTER_PERIODS * lumped.quarter_period();
@@ -118,7 +119,7 @@ pub fn axes_section(
     );
     let opts = RunOptions {
         out_dir: out.to_path_buf(),
-        force: a.force,
+        force,
         progress: true,
         figures: true,
         command_line: command_line(),
