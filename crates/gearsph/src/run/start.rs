@@ -15,9 +15,9 @@ use sph::Kernel;
 use std::path::Path;
 use std::time::Instant;
 
-/// Who starts this segment: when, and with how many worker threads.
+/// When this segment starts, and with how many worker threads.
 #[derive(Clone, Copy)]
-struct Starter {
+struct SegmentStart {
     unix_s: f64,
     threads: usize,
 }
@@ -32,7 +32,7 @@ impl<'a, S: RunSolver<D>, const D: usize> Run<'a, S, D> {
         checkpoint: Option<&[u8]>,
     ) -> AppResult<Self> {
         let segment = Instant::now();
-        let starter = Starter {
+        let start = SegmentStart {
             unix_s: unix_seconds(),
             threads: rayon::current_num_threads(),
         };
@@ -51,8 +51,8 @@ impl<'a, S: RunSolver<D>, const D: usize> Run<'a, S, D> {
         let mut profile_times: Vec<f64> = case.output.profile_times.clone();
         profile_times.sort_by(f64::total_cmp);
         let st = match checkpoint {
-            None => fresh_state(opts, control, &model, &names, starter)?,
-            Some(bytes) => resume_state(&mut solver, bytes, opts, fingerprint, starter)?,
+            None => fresh_state(opts, control, &model, &names, start)?,
+            Some(bytes) => resume_state(&mut solver, bytes, opts, fingerprint, start)?,
         };
         let run = Run {
             case,
@@ -87,7 +87,7 @@ fn fresh_state<const D: usize>(
     control: &RunControl,
     model: &Model<D>,
     names: &[String],
-    starter: Starter,
+    start: SegmentStart,
 ) -> AppResult<RunState<D>> {
     prepare_dir(&opts.out_dir, opts.force)?;
     Ok(RunState::<D> {
@@ -107,8 +107,8 @@ fn fresh_state<const D: usize>(
         figures: opts.figures,
         provenance: Provenance {
             command_line: opts.command_line.clone(),
-            threads: starter.threads,
-            started_unix_s: starter.unix_s,
+            threads: start.threads,
+            started_unix_s: start.unix_s,
             wall_time_s: 0.0,
             resumed: Vec::new(),
         },
@@ -122,7 +122,7 @@ fn resume_state<S: RunSolver<D>, const D: usize>(
     bytes: &[u8],
     opts: &RunOptions,
     fingerprint: u32,
-    starter: Starter,
+    start: SegmentStart,
 ) -> AppResult<RunState<D>> {
     let dir = &opts.out_dir;
     let path = dir.join(CHECKPOINT_FILE);
@@ -135,9 +135,9 @@ fn resume_state<S: RunSolver<D>, const D: usize>(
         .map_err(|e| AppError::bad_input(format!("{}: {e}", path.display())))?;
     state.provenance.resumed.push(Segment {
         command_line: opts.command_line.clone(),
-        threads: starter.threads,
-        started_unix_s: starter.unix_s,
-        ended_unix_s: starter.unix_s,
+        threads: start.threads,
+        started_unix_s: start.unix_s,
+        ended_unix_s: start.unix_s,
         from_time_s: solver.time(),
         from_step: solver.step_count(),
     });
