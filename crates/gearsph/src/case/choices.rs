@@ -70,10 +70,6 @@ impl CaseChoice for FormulationChoice {
     ];
 }
 
-impl CaseChoice for ContactChoice {
-    const CHOICES: &'static [(&'static str, Self)] = super::scheme::CONTACT_CHOICES;
-}
-
 impl CaseChoice for Correction {
     const CHOICES: &'static [(&'static str, Self)] =
         &[("cspm", Correction::Cspm), ("none", Correction::None)];

@@ -5,9 +5,11 @@
 //! Adding a contact model: its file in `sph::contact` (settings implementing `BuildContact`, the model
 //! implementing `ContactModel`) and its row in [`CONTACT_ROWS`].
 
+use super::choices::CaseChoice;
 use super::{Case, ContactChoice, Dimension, FormulationChoice, Problem};
-use crate::model::{penalty_settings, surface_contact_settings};
 use sph::contact::none::NoContactSettings;
+use sph::equations::penalty::PenaltySettings;
+use sph::equations::surface_contact::SurfaceContactSettings;
 use sph::Contact;
 
 /// How a gear pair is put in touch before the run, for a contact model.
@@ -133,8 +135,37 @@ impl ContactChoice {
     }
 }
 
+impl CaseChoice for ContactChoice {
+    const CHOICES: &'static [(&'static str, Self)] = CONTACT_CHOICES;
+}
+
 fn formulation_name(f: FormulationChoice) -> &'static str {
-    super::choices::CaseChoice::name(f)
+    CaseChoice::name(f)
+}
+
+/// The penalty contact of a case (`solver.penalty`); its modulus is the bodies' largest, which the contact
+/// takes at set-up.
+pub fn penalty_settings(case: &Case) -> PenaltySettings {
+    let pc = &case.solver.penalty;
+    PenaltySettings {
+        stiffness_scale: pc.stiffness_scale,
+        damping: pc.damping,
+        distance: pc.distance,
+        ..PenaltySettings::default()
+    }
+}
+
+/// The surface contact of a case (`solver.contact = "surface"`): stiffness scale and damping of
+/// `solver.penalty`, `solver.friction`; its modulus and density are the bodies' largest, which the contact
+/// takes at set-up.
+pub fn surface_contact_settings(case: &Case) -> SurfaceContactSettings {
+    let pc = &case.solver.penalty;
+    SurfaceContactSettings {
+        stiffness_scale: pc.stiffness_scale,
+        damping: pc.damping,
+        friction: case.solver.friction,
+        ..SurfaceContactSettings::default()
+    }
 }
 
 /// The problems of the case's combination of formulation, contact, dimension and particle model (and of hubs,
@@ -177,7 +208,7 @@ pub(super) fn combination_problems(case: &Case) -> Vec<Problem> {
     if s.friction > 0.0 && !row.friction {
         refuse(
             "solver.friction",
-            &super::validate::fmt(s.friction),
+            &super::resolved::number(s.friction),
             "friction is a property of the surface contact; set solver.contact = \"surface\" or friction = 0"
                 .into(),
         );

@@ -2,7 +2,7 @@
 //! resolution. Also the warnings about legal but suspicious settings.
 
 use super::geometry::{norm, overlap, Overlap};
-pub(super) use super::resolved::number as fmt;
+use super::resolved::number as fmt;
 use super::*;
 
 /// Fewest particles across the thinnest part of a simple body: below this the body has no interior particle
