@@ -121,7 +121,7 @@ mod tests {
         names_are_distinct_and_round_trip::<ProbeFollow>();
         assert_eq!(
             ContactChoice::allowed(),
-            "\"kernel_radius\" | \"penalty\" | \"surface\""
+            "\"kernel_radius\" | \"penalty\" | \"surface\" | \"none\""
         );
     }
 }
