@@ -39,6 +39,31 @@ pub trait Restartable<const D: usize>: Formulation<D> {
     fn checkpoint_from_bytes(bytes: &[u8]) -> Result<Self::Checkpoint, CheckpointError>;
 }
 
+/// The checkpoint methods of a formulation whose solver has its own `checkpoint` and `restore`, and whose
+/// checkpoint type keeps the core's state and has its own byte format: alike for every formulation.
+macro_rules! checkpoint_through_the_solver {
+    ($ck:ident<D>) => {
+        fn checkpoint(solver: &SphSolver<Self, D>) -> Self::Checkpoint {
+            solver.checkpoint()
+        }
+        fn restore(
+            solver: &mut SphSolver<Self, D>,
+            ck: Self::Checkpoint,
+        ) -> Result<(), CheckpointError> {
+            solver.restore(ck)
+        }
+        fn checkpoint_step(ck: &Self::Checkpoint) -> u64 {
+            ck.core.step
+        }
+        fn checkpoint_to_bytes(ck: &Self::Checkpoint) -> Vec<u8> {
+            ck.to_bytes()
+        }
+        fn checkpoint_from_bytes(bytes: &[u8]) -> Result<Self::Checkpoint, CheckpointError> {
+            $ck::from_bytes(bytes)
+        }
+    };
+}
+
 impl<K: Kernel, const D: usize> Restartable<D> for UpdatedLagrangian<K, D> {
     const NAME: &'static str = "updated_lagrangian";
     type Checkpoint = SolverCheckpoint<D>;
@@ -49,24 +74,7 @@ impl<K: Kernel, const D: usize> Restartable<D> for UpdatedLagrangian<K, D> {
     ) -> Result<SphSolver<Self, D>, SphError> {
         UpdatedLagrangianSolver::new(settings, bodies)
     }
-    fn checkpoint(solver: &SphSolver<Self, D>) -> Self::Checkpoint {
-        solver.checkpoint()
-    }
-    fn restore(
-        solver: &mut SphSolver<Self, D>,
-        ck: Self::Checkpoint,
-    ) -> Result<(), CheckpointError> {
-        solver.restore(ck)
-    }
-    fn checkpoint_step(ck: &Self::Checkpoint) -> u64 {
-        ck.core.step
-    }
-    fn checkpoint_to_bytes(ck: &Self::Checkpoint) -> Vec<u8> {
-        ck.to_bytes()
-    }
-    fn checkpoint_from_bytes(bytes: &[u8]) -> Result<Self::Checkpoint, CheckpointError> {
-        SolverCheckpoint::from_bytes(bytes)
-    }
+    checkpoint_through_the_solver!(SolverCheckpoint<D>);
 }
 
 impl<K: Kernel, const D: usize> Restartable<D> for TotalLagrangian<K, D> {
@@ -79,22 +87,5 @@ impl<K: Kernel, const D: usize> Restartable<D> for TotalLagrangian<K, D> {
     ) -> Result<SphSolver<Self, D>, SphError> {
         TotalLagrangianSolver::new(settings, bodies, tl)
     }
-    fn checkpoint(solver: &SphSolver<Self, D>) -> Self::Checkpoint {
-        solver.checkpoint()
-    }
-    fn restore(
-        solver: &mut SphSolver<Self, D>,
-        ck: Self::Checkpoint,
-    ) -> Result<(), CheckpointError> {
-        solver.restore(ck)
-    }
-    fn checkpoint_step(ck: &Self::Checkpoint) -> u64 {
-        ck.core.step
-    }
-    fn checkpoint_to_bytes(ck: &Self::Checkpoint) -> Vec<u8> {
-        ck.to_bytes()
-    }
-    fn checkpoint_from_bytes(bytes: &[u8]) -> Result<Self::Checkpoint, CheckpointError> {
-        TlCheckpoint::from_bytes(bytes)
-    }
+    checkpoint_through_the_solver!(TlCheckpoint<D>);
 }
