@@ -19,8 +19,9 @@ use serde::{Deserialize, Serialize};
 use sph::checkpoint::CheckpointError;
 use std::path::Path;
 
-/// Version of the checkpoint format. Version 1 was the hand-written byte format before the serde encoding.
-pub const FORMAT_VERSION: u32 = 2;
+/// Version of the checkpoint format. Version 1 was the hand-written byte format before the serde encoding;
+/// version 2 kept field frames without the particles' own spacings and bodies (and none in 3D).
+pub const FORMAT_VERSION: u32 = 3;
 
 /// First bytes of a run checkpoint.
 const MAGIC: &[u8; 8] = b"GEARSPHK";

@@ -9,6 +9,7 @@ pub mod cli;
 pub mod commands;
 pub mod error;
 pub mod failure;
+pub mod field_frame;
 pub mod figures;
 pub mod gear_stress;
 pub mod mesh;

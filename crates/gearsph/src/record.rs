@@ -1,7 +1,8 @@
-//! What a run records as it goes ([`Recorder`]: history and probe rows, snapshots, the 2D field frames, tooth
+//! What a run records as it goes ([`Recorder`]: history and probe rows, snapshots, the field frames (3D: the mid-face section), tooth
 //! profiles, the peak stress), the rest of a run's state that checkpoints save ([`RunState`]), and what a run
 //! produced ([`RunResult`]). The run loop feeds it; outputs and reports read it.
 
+pub use crate::field_frame::FieldFrame;
 use crate::gear_stress::{root_stress, GEAR_NAMES};
 use crate::model::{GearModel, Model};
 use crate::output::{write_atomic, Table};
@@ -14,19 +15,6 @@ use sph::diagnostics::{body_stats, von_mises_field};
 use sph::interpolate::interpolate;
 use sph::{Simulation, Vector};
 use std::path::Path;
-
-/// The state of a 2D run at one time, kept for figures.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct FieldFrame {
-    /// Simulated time, s.
-    pub time: f64,
-    /// Particle positions, m.
-    pub positions: Vec<[f64; 2]>,
-    /// von Mises stress, Pa.
-    pub von_mises: Vec<f64>,
-    /// sigma_xx, Pa.
-    pub sigma_xx: Vec<f64>,
-}
 
 /// Stress along the driven tooth's flank at one time.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -46,7 +34,7 @@ pub struct RunResult {
     pub history: Table,
     /// Tooth profiles at the profile times.
     pub profiles: Vec<Profile>,
-    /// Field snapshots (2D runs).
+    /// Field snapshots (3D: the mid-face section).
     pub frames: Vec<FieldFrame>,
     /// summary.json.
     pub summary: serde_json::Value,
@@ -361,14 +349,7 @@ impl<const D: usize> Recorder<D> {
         )?;
         self.pvd.push((solver.time(), name));
         write_pvd(&dir.join("snapshots.pvd"), &self.pvd)?;
-        if D == 2 {
-            self.frames.push(FieldFrame {
-                time: solver.time(),
-                positions: p.position.iter().map(|x| [x[0], x[1]]).collect(),
-                von_mises: vm,
-                sigma_xx: p.stress.iter().map(|s| s[(0, 0)]).collect(),
-            });
-        }
+        self.frames.push(FieldFrame::capture(solver, &vm));
         Ok(())
     }
 

@@ -10,8 +10,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use gearsph::figures::{
     colour_range, field_rgb, panels_rgb, plot_lines, render_field, render_panels, scale_bar_length,
-    Colormap, FieldImage, LinePlot, PixelMap, PixelRect, RgbImage, Series, FIELD_IMAGE_SIZE,
-    LINE_PLOT_SIZE, NAN_COLOUR, PANEL_SIZE,
+    BodyOutline, Colormap, FieldImage, LinePlot, PixelMap, PixelRect, RgbImage, Series, BACKGROUND,
+    FIELD_IMAGE_SIZE, LINE_PLOT_SIZE, NAN_COLOUR, PANEL_SIZE,
 };
 use gearsph::vtk::{pad3_2d, write_pvd, write_vtu, Field, FieldData};
 use gearsph::AppError;
@@ -418,7 +418,7 @@ fn colormaps_match_published_end_and_mid_points() {
         (Colormap::Turbo, [[48, 18, 59], [163, 253, 60], [122, 4, 3]]),
         (
             Colormap::Diverging,
-            [[33, 102, 172], [255, 255, 255], [178, 24, 43]],
+            [[33, 102, 172], [247, 247, 247], [178, 24, 43]],
         ),
     ];
     for (map, [lo, mid, hi]) in cases {
@@ -431,9 +431,10 @@ fn colormaps_match_published_end_and_mid_points() {
     }
     assert_eq!(
         Colormap::Diverging.rgb(0.5),
-        [255, 255, 255],
-        "diverging is exactly white at the middle"
+        [247, 247, 247],
+        "diverging is RdBu's #F7F7F7 at the middle, told from the white background"
     );
+    assert_ne!(Colormap::Diverging.rgb(0.5), BACKGROUND);
 }
 
 #[test]
@@ -529,8 +530,12 @@ fn image<'a>(pos: &'a [[f64; 2]], val: &'a [f64], colormap: Colormap) -> FieldIm
         positions: pos,
         values: val,
         spacing: 1e-3,
+        spacings: None,
+        bodies: None,
+        outlines: &[],
         title: "lattice".into(),
         field_label: "value [MPa]".into(),
+        scale_note: String::new(),
         time_label: "t = 1.0 us".into(),
         range: None,
         colormap,
@@ -538,8 +543,13 @@ fn image<'a>(pos: &'a [[f64; 2]], val: &'a [f64], colormap: Colormap) -> FieldIm
     }
 }
 
+/// Whether two colours differ by at most `tol` levels in each channel.
+fn close(a: [u8; 3], b: [u8; 3], tol: u8) -> bool {
+    a.iter().zip(&b).all(|(x, y)| x.abs_diff(*y) <= tol)
+}
+
 #[test]
-fn field_buffer_has_particle_colours_at_their_pixels() {
+fn field_buffer_is_the_interpolated_field_over_the_particles_cells() {
     let (pos, val) = lattice();
     for colormap in [Colormap::Viridis, Colormap::Turbo, Colormap::Diverging] {
         let img = image(&pos, &val, colormap);
@@ -547,23 +557,87 @@ fn field_buffer_has_particle_colours_at_their_pixels() {
         assert_eq!((buf.width, buf.height), FIELD_IMAGE_SIZE);
         assert_eq!(buf.pixels.len(), 3 * 1200 * 900);
         let (lo, hi) = colour_range(&val, colormap, None).unwrap();
-        // 1 mm particles span many pixels here; check each particle's centre pixel and a pixel near its edge.
+        // 1 mm particles span many pixels here. The kernel interpolation reproduces the linear field at the
+        // centres of the particles whose neighbourhood is symmetric (the interior columns, away from the NaN
+        // corner), to a colour level or two (the pixel centre is up to half a pixel off the particle's).
         let side = 1e-3 * map.pixels_per_metre();
         assert!(side > 10.0, "{side} px per particle");
-        for (p, v) in pos.iter().zip(&val) {
-            let expected = colormap.rgb((v - lo) / (hi - lo));
-            assert_eq!(
-                pixel(&buf, map.pixel_of(*p)),
-                expected,
-                "{colormap:?} at {p:?}"
+        for (k, (p, v)) in pos.iter().zip(&val).enumerate() {
+            let (i, j) = (k % 20, k / 20);
+            if (2..18).contains(&i) && j >= 2 {
+                let expected = colormap.rgb((v - lo) / (hi - lo));
+                let got = pixel(&buf, map.pixel_of(*p));
+                assert!(
+                    close(got, expected, 2),
+                    "{colormap:?} at {p:?}: {got:?} vs {expected:?}"
+                );
+            }
+            // Every pixel of every particle's own cell shows the field, none the background.
+            let near_edge = [p[0] + 0.45e-3, p[1] - 0.45e-3];
+            assert_ne!(
+                pixel(&buf, map.pixel_of(near_edge)),
+                BACKGROUND,
+                "at {near_edge:?}"
             );
-            let near_edge = [p[0] + 0.4e-3, p[1] - 0.4e-3];
-            assert_eq!(pixel(&buf, map.pixel_of(near_edge)), expected);
         }
+        // The particle without a value is grey over its own cell.
         assert_eq!(pixel(&buf, map.pixel_of(pos[0])), NAN_COLOUR);
-        // Just outside the particles (in the plot margin) the background is white.
-        assert_eq!(pixel(&buf, map.pixel_of([-0.6e-3, 5e-3])), [255, 255, 255]);
+        assert_eq!(pixel(&buf, map.pixel_of([0.4e-3, 0.4e-3])), NAN_COLOUR);
+        // Just outside the particles' cells (in the plot margin) the background is white.
+        assert_eq!(pixel(&buf, map.pixel_of([-0.6e-3, 5e-3])), BACKGROUND);
     }
+}
+
+#[test]
+fn constant_field_is_drawn_constant_up_to_the_outline() {
+    // A disc of radius 5 mm sampled by a 1 mm lattice, its particles a little inside the outline; a constant
+    // field fills the whole outline with its colour (the normalised interpolation reproduces a constant, and
+    // the corners beyond the kernels' reach take their neighbours'), and nothing outside it.
+    let mut pos = Vec::new();
+    for j in -5..=5 {
+        for i in -5..=5 {
+            let p = [i as f64 * 1e-3, j as f64 * 1e-3];
+            if p[0].hypot(p[1]) < 4.6e-3 {
+                pos.push(p);
+            }
+        }
+    }
+    let val = vec![3e6; pos.len()];
+    let ring: Vec<[f64; 2]> = (0..400)
+        .map(|k| {
+            let a = k as f64 * std::f64::consts::TAU / 400.0;
+            [5e-3 * a.cos(), 5e-3 * a.sin()]
+        })
+        .collect();
+    let outlines = [BodyOutline {
+        body: 0,
+        rings: vec![ring],
+    }];
+    let img = FieldImage {
+        outlines: &outlines,
+        range: Some((0.0, 10e6)),
+        ..image(&pos, &val, Colormap::Viridis)
+    };
+    let (buf, map) = field_rgb(&img, FIELD_IMAGE_SIZE).unwrap();
+    let colour = Colormap::Viridis.rgb(0.3);
+    let px = 1.0 / map.pixels_per_metre();
+    let (mut inside, mut outside) = (0, 0);
+    for y in 0..buf.height as i64 {
+        for x in 0..buf.width as i64 {
+            let w = map.to_world([x as f64 + 0.5, y as f64 + 0.5]);
+            let r = w[0].hypot(w[1]);
+            // Two pixels clear of the outline, which is drawn one pixel wide over the edge; outside, within the
+            // plot area's margin.
+            if r < 5e-3 - 2.0 * px {
+                inside += 1;
+                assert!(close(pixel(&buf, (x, y)), colour, 1), "inside at {w:?}");
+            } else if r > 5e-3 + 2.0 * px && r < 5.2e-3 {
+                outside += 1;
+                assert_eq!(pixel(&buf, (x, y)), BACKGROUND, "outside at {w:?}");
+            }
+        }
+    }
+    assert!(inside > 10_000 && outside > 1_000, "{inside} {outside}");
 }
 
 #[test]
@@ -600,8 +674,8 @@ fn panels_share_a_range_when_asked() {
     // Particle 10 of panel a (10 MPa) and particle 5 of panel b (also 10 MPa) get the same colour.
     let ca = pixel(&buf, maps[0].pixel_of(pos[10]));
     let cb = pixel(&buf, maps[1].pixel_of(pos[5]));
-    assert_eq!(ca, cb);
-    assert_eq!(ca, Colormap::Viridis.rgb(0.25));
+    assert!(close(ca, cb, 2), "{ca:?} {cb:?}");
+    assert!(close(ca, Colormap::Viridis.rgb(0.25), 2), "{ca:?}");
     assert!(
         maps[1].pixel_of(pos[5]).0 >= PANEL_SIZE.0 as i64,
         "second panel is to the right"
@@ -711,6 +785,41 @@ fn figures_reject_bad_input_without_panicking() {
         &path,
         &image(&nan_positions, &val[..3], Colormap::Turbo)
     )));
+    let short = [1e-3; 5];
+    assert!(bad_input(render_field(
+        &path,
+        &FieldImage {
+            spacings: Some(&short),
+            ..image(&pos, &val, Colormap::Turbo)
+        }
+    )));
+    let zero = vec![0.0; pos.len()];
+    assert!(bad_input(render_field(
+        &path,
+        &FieldImage {
+            spacings: Some(&zero),
+            ..image(&pos, &val, Colormap::Turbo)
+        }
+    )));
+    let few_bodies = [0u16; 3];
+    assert!(bad_input(render_field(
+        &path,
+        &FieldImage {
+            bodies: Some(&few_bodies),
+            ..image(&pos, &val, Colormap::Turbo)
+        }
+    )));
+    let bad_outline = [BodyOutline {
+        body: 0,
+        rings: vec![vec![[0.0, 0.0], [f64::NAN, 1.0], [1.0, 0.0]]],
+    }];
+    assert!(bad_input(render_field(
+        &path,
+        &FieldImage {
+            outlines: &bad_outline,
+            ..image(&pos, &val, Colormap::Turbo)
+        }
+    )));
     assert!(bad_input(render_panels(&path, &[], 2)));
     assert!(bad_input(render_panels(
         &path,
@@ -773,7 +882,10 @@ fn many_particles_render() {
     };
     let (buf, map) = field_rgb(&img, FIELD_IMAGE_SIZE).unwrap();
     let (lo, hi) = colour_range(&val, Colormap::Diverging, None).unwrap();
+    // The field's shortest wavelength (2 mm) is many spacings long: the interpolation keeps it, to a few colour
+    // levels at a particle's centre.
     let k = 200 * 400 + 123;
     let expected = Colormap::Diverging.rgb((val[k] - lo) / (hi - lo));
-    assert_eq!(pixel(&buf, map.pixel_of(pos[k])), expected);
+    let got = pixel(&buf, map.pixel_of(pos[k]));
+    assert!(close(got, expected, 4), "{got:?} vs {expected:?}");
 }

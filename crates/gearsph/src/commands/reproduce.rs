@@ -5,7 +5,7 @@
 use super::reproduce_axes::axes_section;
 use super::run_cmd::{command_line, embedded_case, print_result_line, set_threads};
 use crate::gear_stress::hertz_deviation;
-use crate::report::study_figures;
+use crate::report::{study_figures, FieldScale, GearOutlines, StudyRun};
 use crate::run::{run_case, RunOptions, RunResult};
 use crate::AppResult;
 use std::fmt::Write as _;
@@ -32,6 +32,11 @@ pub struct ReproduceArgs {
     /// Override a key of every run's case (dotted path = TOML value); repeatable.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// The colour scales of each scheme's `fields_<t>us.png` across the three speeds: one per quantity for all
+    /// speeds (`shared`: the speeds compare by colour), or each panel its own (`per-panel`: each speed's pattern
+    /// in full contrast); both clipped at the 99th percentile of the values by area. Fig. 8 always shares one.
+    #[arg(long, value_enum, default_value_t = FieldScale::Shared)]
+    pub field_scale: FieldScale,
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -147,11 +152,13 @@ pub fn reproduce_command(a: &ReproduceArgs) -> AppResult<()> {
     let mut report = String::from("# gearsph: Imin & Geni (2014) gear meshing impact study\n\n");
     for (k, scheme) in a.scheme.runs().into_iter().enumerate() {
         let out = a.out.join(scheme.subdir);
-        let runs = run_speeds(a, &scheme, &out)?;
+        let study = run_speeds(a, &scheme, &out)?;
+        let runs: Vec<(String, &RunResult)> =
+            study.iter().map(|r| (r.label.clone(), &r.result)).collect();
         if k == 0 {
             report.push_str(&gear_pair_line(&runs));
         }
-        study_figures(&runs, &out.join("figures"))?;
+        study_figures(&study, &out.join("figures"), a.field_scale)?;
         report.push_str(&report_section(
             &scheme,
             &runs,
@@ -162,7 +169,7 @@ pub fn reproduce_command(a: &ReproduceArgs) -> AppResult<()> {
             report.push_str(&convergence_section(a, &out.join("convergence"))?);
         }
         if !a.three_d && scheme.subdir == RECOMMENDED.subdir {
-            let sector = runs.last().map(|r| &r.1);
+            let sector = study.last().map(|r| &r.result);
             report.push_str(&axes_section(a, &a.out.join("gears-on-axes"), sector)?);
         }
     }
@@ -185,7 +192,7 @@ fn run_speeds(
     a: &ReproduceArgs,
     scheme: &SchemeRuns,
     out: &std::path::Path,
-) -> AppResult<Vec<(String, RunResult)>> {
+) -> AppResult<Vec<StudyRun>> {
     let mut runs = Vec::new();
     for rpm in SPEEDS_RPM {
         let name = format!("paper-{rpm:.0}rpm");
@@ -201,7 +208,11 @@ fn run_speeds(
         let dir = out.join(&name);
         println!("running {name} ({}) ...", scheme.label);
         let r = run_one(a, &case, &dir, true)?;
-        runs.push((format!("{rpm:.0} rpm"), r));
+        runs.push(StudyRun {
+            label: format!("{rpm:.0} rpm"),
+            result: r,
+            gears: GearOutlines::of_case(&case)?,
+        });
     }
     Ok(runs)
 }
@@ -321,27 +332,31 @@ fn convergence_section(a: &ReproduceArgs, out: &std::path::Path) -> AppResult<St
 /// One scheme's section of report.md: title, where its files are, the table.
 fn report_section(
     scheme: &SchemeRuns,
-    runs: &[(String, RunResult)],
+    runs: &[(String, &RunResult)],
     figures: &std::path::Path,
     root: &std::path::Path,
 ) -> String {
-    let relative = |p: &std::path::Path| {
-        p.strip_prefix(root)
-            .map(|r| r.display().to_string())
-            .unwrap_or_else(|_| p.display().to_string())
-    };
     let mut s = format!("## {}\n\n", scheme.title);
     if !scheme.overrides.is_empty() {
         let _ = writeln!(s, "Case keys set: `{}`.\n", scheme.overrides.join("`, `"));
     }
     s.push_str(&report_text(runs));
-    let f = relative(figures);
+    let f = relative_to(root, figures);
     let _ = writeln!(s, "\nFigures: `{f}/max_stress_vs_time.png` (Fig. 7), `{f}/von_mises_waves.png` (Fig. 8), `{f}/fields_10us.png` (Fig. 9), `{f}/profile_10us.png` (Fig. 10).\n");
     s
 }
 
+/// `path` as report.md names it: relative to `root`, the directory of the report, which holds every output of
+/// `reproduce` (`path` itself, were it not under `root`).
+pub(super) fn relative_to(root: &std::path::Path, path: &std::path::Path) -> String {
+    path.strip_prefix(root)
+        .unwrap_or(path)
+        .display()
+        .to_string()
+}
+
 /// The gear pair's data, from the first run's summary.
-fn gear_pair_line(runs: &[(String, RunResult)]) -> String {
+fn gear_pair_line(runs: &[(String, &RunResult)]) -> String {
     let mut s = String::new();
     if let Some(g) = runs.first().map(|r| &r.1.summary["gear_pair"]) {
         let _ = writeln!(
@@ -357,7 +372,7 @@ fn gear_pair_line(runs: &[(String, RunResult)]) -> String {
     s
 }
 
-fn report_text(runs: &[(String, RunResult)]) -> String {
+fn report_text(runs: &[(String, &RunResult)]) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "| speed | particles | steps | peak von Mises [MPa] | at [us] | peak contact force [N/m] | profile max [MPa] | at radius [mm] | distance from pitch circle [mm] |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");

@@ -6,7 +6,7 @@
 //! `F = v_rel sqrt(k m_eq)`, `m_eq = J1 J2 / (J1 r_b2^2 + J2 r_b1^2)`, at a quarter period
 //! `(pi / 2) sqrt(m_eq / k)`.
 
-use super::reproduce::ReproduceArgs;
+use super::reproduce::{relative_to, ReproduceArgs};
 use super::run_cmd::{command_line, embedded_case, print_result_line};
 use crate::case::{Case, ContactPointChoice};
 use crate::figures::{plot_lines, LinePlot, Series};
@@ -191,7 +191,7 @@ pub fn axes_section(
         s,
         "\nThe free sector's own small inertia sets its force history; on their axes the gears' inertias make the \
          impact slower and stronger. Figure: `{}`.",
-        figure.display()
+        relative_to(&a.out, &figure)
     );
     Ok(s)
 }

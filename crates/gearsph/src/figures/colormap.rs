@@ -11,8 +11,9 @@ pub enum Colormap {
     Viridis,
     /// Google's improved rainbow, dark blue - cyan - yellow - red - dark red; strong contrast for wave fronts.
     Turbo,
-    /// Blue - white - red, white at the middle of the range; for signed quantities such as sigma_xx. The range
-    /// derived from data is symmetric about zero, so white means zero.
+    /// Blue - near-white - red, ColorBrewer's RdBu: #F7F7F7 at the middle of the range; for signed quantities
+    /// such as sigma_xx. The range derived from data is symmetric about zero, so the near-white means zero, and a
+    /// body at zero stress is still told from the white background.
     Diverging,
 }
 
@@ -127,10 +128,10 @@ const TURBO_ANCHORS: [[f64; 3]; 33] = [
     [0.4796, 0.0158, 0.0106],
 ];
 
-/// Blue - white - red, linear in sRGB; the ends are the extreme colours of ColorBrewer's RdBu scheme
-/// (C. Brewer, colorbrewer2.org): #2166AC and #B2182B.
+/// Blue - near-white - red, linear in sRGB; the ends and the middle are those of ColorBrewer's RdBu scheme
+/// (C. Brewer, colorbrewer2.org): #2166AC, #F7F7F7 and #B2182B.
 const DIVERGING_ANCHORS: [[f64; 3]; 3] = [
     [33.0 / 255.0, 102.0 / 255.0, 172.0 / 255.0],
-    [1.0, 1.0, 1.0],
+    [247.0 / 255.0, 247.0 / 255.0, 247.0 / 255.0],
     [178.0 / 255.0, 24.0 / 255.0, 43.0 / 255.0],
 ];

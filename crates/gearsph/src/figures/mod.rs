@@ -1,10 +1,14 @@
 //! PNG figures drawn by gearsph itself, so that nobody needs ParaView or a plotting stack to see a result.
 //!
-//! Two kinds, both data-level (this module knows nothing of SPH):
+//! Two kinds, both data-level (this module knows nothing of gears or solvers; it borrows only the SPH kernel):
 //! - [`plot_lines`]: curves against a common x axis (histories, profiles), with a legend and labelled vertical
 //!   marker lines.
-//! - [`render_field`] and [`render_panels`]: particles coloured by a value, at equal aspect ratio, with a colour
-//!   bar, a scale bar, a title and a time stamp.
+//! - [`render_field`] and [`render_panels`]: a particle field at equal aspect ratio, with a colour bar, a scale
+//!   bar, a title and a time stamp. The field is interpolated on the pixel grid with the SPH kernel, each
+//!   particle at its own spacing, and fills each body's exact outline where it has one (its particles' own
+//!   cells otherwise): no seams between particles of different sizes, no background inside a body
+//!   (`raster.rs`). Panels meant to be compared share one colour scale clipped at a percentile of their values
+//!   ([`percentile_range`], [`SCALE_PERCENTILE`]); the colour bar marks each panel's extreme values beyond it.
 //!
 //! Text uses DejaVu Sans, embedded in the binary (`assets/DejaVuSans.ttf`, license in
 //! `assets/LICENSE-DejaVu.txt`) and registered with plotters as `"sans-serif"`, so figures look the same on
@@ -12,7 +16,13 @@
 
 mod colormap;
 mod field;
+mod image;
+mod layout;
+mod legend;
 mod lines;
+mod pixel_map;
+mod raster;
+mod scale;
 
 use std::path::Path;
 use std::sync::OnceLock;
@@ -24,10 +34,15 @@ use crate::{AppError, AppResult};
 
 pub use colormap::{Colormap, NAN_COLOUR};
 pub use field::{
-    colour_range, field_rgb, panels_rgb, render_field, render_panels, scale_bar_length, FieldImage,
-    PixelMap, PixelRect, FIELD_IMAGE_SIZE, PANEL_SIZE,
+    colour_range, field_rgb, panel_rect, panels_rgb, render_field, render_panels, BACKGROUND,
+    FIELD_IMAGE_SIZE, PANEL_SIZE,
 };
+pub use image::{BodyOutline, FieldImage};
+pub use layout::colour_bar_rect;
+pub use legend::scale_bar_length;
 pub use lines::{lines_rgb, plot_lines, LinePlot, Series, LINE_PLOT_SIZE};
+pub use pixel_map::{PixelMap, PixelRect};
+pub use scale::{percentile_range, SCALE_PERCENTILE};
 
 /// The embedded text font (DejaVu Sans 2.37).
 static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");

@@ -1,6 +1,17 @@
 //! Figures and reports: the paper's Figs. 7-10 for one run, and the three-speed study of `gearsph reproduce`.
+//! The field figures (Figs. 8 and 9) are in `fields.rs`, the gears' outlines they are drawn over in
+//! `outlines.rs`.
 
-use crate::figures::{plot_lines, render_panels, Colormap, FieldImage, LinePlot, Series};
+mod fields;
+mod outlines;
+
+pub use fields::{
+    field_images, field_pair, render_field_panels, wave_frames, wave_panels, FieldScale, Panel,
+    Quantity,
+};
+pub use outlines::GearOutlines;
+
+use crate::figures::{plot_lines, LinePlot, Series};
 use crate::output::format_us;
 use crate::record::{FieldFrame, Profile, RunResult};
 use crate::AppResult;
@@ -21,27 +32,6 @@ pub fn frame_at(frames: &[FieldFrame], t: f64) -> Option<&FieldFrame> {
     frames
         .iter()
         .min_by(|a, b| (a.time - t).abs().total_cmp(&(b.time - t).abs()))
-}
-
-fn field_image<'a>(
-    f: &'a FieldFrame,
-    values: &'a [f64],
-    spacing: f64,
-    title: String,
-    label: &str,
-    map: Colormap,
-) -> FieldImage<'a> {
-    FieldImage {
-        positions: &f.positions,
-        values,
-        spacing,
-        title,
-        field_label: label.to_string(),
-        time_label: format!("t = {:.2} us", f.time * 1e6),
-        range: None,
-        colormap: map,
-        value_scale: MPA,
-    }
 }
 
 /// Max von Mises and max |sigma_xx| vs time (Fig. 7) for labelled runs.
@@ -116,7 +106,9 @@ pub fn profile_plot(
     )
 }
 
-/// The figures of one run, in `dir`.
+/// The figures of one run, in `dir`: Figs. 7 and 10, and the field figures Figs. 8 and 9 (each quantity of Fig.
+/// 9 on its own scale, Fig. 8 on one for all its panels). The gears' outlines come from the case.toml that the
+/// run wrote in the directory above `dir` before its figures.
 pub fn run_figures(r: &RunResult, dir: &Path) -> AppResult<()> {
     std::fs::create_dir_all(dir).map_err(|e| crate::AppError::io(dir, e))?;
     max_stress_plot(&dir.join("max_stress.png"), &[(String::new(), r)])?;
@@ -130,49 +122,22 @@ pub fn run_figures(r: &RunResult, dir: &Path) -> AppResult<()> {
     if r.frames.is_empty() {
         return Ok(());
     }
-    // Fig. 8: the elastic waves, up to six snapshots spread over the run.
-    let step = (r.frames.len() as f64 / 6.0).ceil().max(1.0) as usize;
-    let chosen: Vec<&FieldFrame> = r.frames.iter().skip(1).step_by(step).take(6).collect();
-    let panels: Vec<FieldImage> = chosen
-        .iter()
-        .map(|f| {
-            field_image(
-                f,
-                &f.von_mises,
-                r.spacing,
-                "von Mises stress".into(),
-                "von Mises [MPa]",
-                Colormap::Turbo,
-            )
-        })
-        .collect();
-    if !panels.is_empty() {
-        render_panels(&dir.join("von_mises_waves.png"), &panels, 3)?;
+    let gears = dir.parent().and_then(GearOutlines::of_run_dir);
+    let waves = wave_panels("", r, gears.as_ref());
+    if !waves.is_empty() {
+        render_field_panels(
+            &dir.join("von_mises_waves.png"),
+            &waves,
+            FieldScale::Shared,
+            3,
+        )?;
     }
-    // Fig. 9: sigma_x and von Mises at each profile time (10 us by default).
     for p in &r.profiles {
         if let Some(f) = frame_at(&r.frames, p.time) {
-            let panels = vec![
-                field_image(
-                    f,
-                    &f.sigma_xx,
-                    r.spacing,
-                    "sigma_x".into(),
-                    "sigma_x [MPa]",
-                    Colormap::Diverging,
-                ),
-                field_image(
-                    f,
-                    &f.von_mises,
-                    r.spacing,
-                    "von Mises".into(),
-                    "von Mises [MPa]",
-                    Colormap::Turbo,
-                ),
-            ];
-            render_panels(
+            render_field_panels(
                 &dir.join(format!("fields_{}us.png", format_us(p.time))),
-                &panels,
+                &field_pair("", r, f, gears.as_ref()),
+                FieldScale::Shared,
                 2,
             )?;
         }
@@ -180,17 +145,33 @@ pub fn run_figures(r: &RunResult, dir: &Path) -> AppResult<()> {
     Ok(())
 }
 
-/// The overlaid figures of several runs (the three speeds of the paper) in `dir`.
-pub fn study_figures(runs: &[(String, RunResult)], dir: &Path) -> AppResult<()> {
+/// One run of a study: its label, its result and its gears' outlines.
+pub struct StudyRun {
+    /// The label in titles and legends, e.g. "240 rpm".
+    pub label: String,
+    /// What the run produced.
+    pub result: RunResult,
+    /// Its gears' outlines (`None`: each body bounded by its particles).
+    pub gears: Option<GearOutlines>,
+}
+
+/// The overlaid figures of several runs (the three speeds of the paper) in `dir`; the panels of each quantity of
+/// Fig. 9 across the runs on one colour scale or each on its own (`scale`), Fig. 8 (of the last run) on one.
+pub fn study_figures(runs: &[StudyRun], dir: &Path, scale: FieldScale) -> AppResult<()> {
     std::fs::create_dir_all(dir).map_err(|e| crate::AppError::io(dir, e))?;
-    let refs: Vec<(String, &RunResult)> = runs.iter().map(|(l, r)| (l.clone(), r)).collect();
+    let refs: Vec<(String, &RunResult)> =
+        runs.iter().map(|r| (r.label.clone(), &r.result)).collect();
     max_stress_plot(&dir.join("max_stress_vs_time.png"), &refs)?;
-    let pitch = runs.first().and_then(|r| r.1.driven_pitch_radius);
-    let n_profiles = runs.iter().map(|r| r.1.profiles.len()).min().unwrap_or(0);
+    let pitch = runs.first().and_then(|r| r.result.driven_pitch_radius);
+    let n_profiles = runs
+        .iter()
+        .map(|r| r.result.profiles.len())
+        .min()
+        .unwrap_or(0);
     for k in 0..n_profiles {
         let ps: Vec<(String, &Profile)> = runs
             .iter()
-            .map(|(l, r)| (l.clone(), &r.profiles[k]))
+            .map(|r| (r.label.clone(), &r.result.profiles[k]))
             .collect();
         profile_plot(
             &dir.join(format!("profile_{}us.png", format_us(ps[0].1.time))),
@@ -199,55 +180,29 @@ pub fn study_figures(runs: &[(String, RunResult)], dir: &Path) -> AppResult<()> 
         )?;
         let t = ps[0].1.time;
         let mut panels = Vec::new();
-        for (l, r) in runs {
-            if let Some(f) = frame_at(&r.frames, t) {
-                panels.push(field_image(
-                    f,
-                    &f.sigma_xx,
-                    r.spacing,
-                    format!("{l}: sigma_x"),
-                    "sigma_x [MPa]",
-                    Colormap::Diverging,
-                ));
-                panels.push(field_image(
-                    f,
-                    &f.von_mises,
-                    r.spacing,
-                    format!("{l}: von Mises"),
-                    "von Mises [MPa]",
-                    Colormap::Turbo,
-                ));
+        for run in runs {
+            if let Some(f) = frame_at(&run.result.frames, t) {
+                panels.extend(field_pair(&run.label, &run.result, f, run.gears.as_ref()));
             }
         }
         if !panels.is_empty() {
-            render_panels(
+            render_field_panels(
                 &dir.join(format!("fields_{}us.png", format_us(t))),
                 &panels,
+                scale,
                 2,
             )?;
         }
     }
-    if let Some((l, r)) = runs.last() {
-        let step = (r.frames.len() as f64 / 6.0).ceil().max(1.0) as usize;
-        let panels: Vec<FieldImage> = r
-            .frames
-            .iter()
-            .skip(1)
-            .step_by(step)
-            .take(6)
-            .map(|f| {
-                field_image(
-                    f,
-                    &f.von_mises,
-                    r.spacing,
-                    format!("{l}: von Mises"),
-                    "von Mises [MPa]",
-                    Colormap::Turbo,
-                )
-            })
-            .collect();
+    if let Some(run) = runs.last() {
+        let panels = wave_panels(&run.label, &run.result, run.gears.as_ref());
         if !panels.is_empty() {
-            render_panels(&dir.join("von_mises_waves.png"), &panels, 3)?;
+            render_field_panels(
+                &dir.join("von_mises_waves.png"),
+                &panels,
+                FieldScale::Shared,
+                3,
+            )?;
         }
     }
     Ok(())
