@@ -1,6 +1,7 @@
-//! What a run records as it goes ([`Recorder`]: history and probe rows, snapshots, the field frames (3D: the mid-face section), tooth
-//! profiles, the peak stress), the rest of a run's state that checkpoints save ([`RunState`]), and what a run
-//! produced ([`RunResult`]). The run loop feeds it; outputs and reports read it.
+//! What a run records as it goes ([`Recorder`]: history and probe rows, snapshots, the field frames of the
+//! figures ([`FieldFrame`]; 3D: the mid-face section), tooth profiles, the peak stress), the rest of a run's
+//! state that checkpoints save ([`RunState`]), and what a run produced ([`RunResult`]). The run loop feeds it;
+//! outputs and reports read it.
 
 pub use crate::field_frame::FieldFrame;
 use crate::gear_stress::{root_stress, GEAR_NAMES};

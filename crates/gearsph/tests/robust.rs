@@ -351,10 +351,11 @@ fn a_checkpoint_of_the_old_byte_format_is_refused_naming_the_format() {
     let err = resume_dir(&RunOptions::new(&dir), &RunControl::default()).unwrap_err();
     assert_eq!(err.exit_code(), 2);
     let message = err.to_string();
-    assert!(
-        message.contains("format version 1, this build reads format version 2"),
-        "{message}"
+    let expected = format!(
+        "format version 1, this build reads format version {}",
+        gearsph::checkpoint::FORMAT_VERSION
     );
+    assert!(message.contains(&expected), "{message}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

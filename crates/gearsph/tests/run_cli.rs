@@ -227,5 +227,29 @@ fn reproduce_writes_both_schemes_and_one_report() {
     let axes = out.join("gears-on-axes");
     assert!(axes.join("history.csv").is_file());
     assert!(axes.join("figures/contact_force_on_axes.png").is_file());
+    // Every path in report.md is relative to the report and names a file beside it; none is absolute.
+    assert!(!report.contains(out.to_str().unwrap()), "{report}");
+    let absolute: Vec<&str> = report
+        .split(|c: char| c.is_whitespace() || c == '`' || c == '(' || c == ')')
+        .filter(|w| w.starts_with('/') && w.len() > 1)
+        .collect();
+    assert!(
+        absolute.is_empty(),
+        "absolute paths in report.md: {absolute:?}"
+    );
+    let files: Vec<&str> = report
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .filter(|t| t.ends_with(".png") || t.ends_with(".csv"))
+        .collect();
+    assert!(files.len() >= 9, "{files:?}");
+    for f in files {
+        assert!(std::path::Path::new(f).is_relative(), "{f}");
+        assert!(
+            out.join(f).is_file(),
+            "report.md names `{f}`, which is not beside it"
+        );
+    }
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -4,8 +4,9 @@
 
 use super::reproduce_axes::axes_section;
 use super::run_cmd::{command_line, embedded_case, print_result_line, set_threads};
+use crate::figures::SCALE_PERCENTILE;
 use crate::gear_stress::hertz_deviation;
-use crate::report::{study_figures, FieldScale, GearOutlines, StudyRun};
+use crate::report::{ordinal, relative_to, study_figures, FieldScale, GearOutlines, StudyRun};
 use crate::run::{run_case, RunOptions, RunResult};
 use crate::AppResult;
 use std::fmt::Write as _;
@@ -164,6 +165,7 @@ pub fn reproduce_command(a: &ReproduceArgs) -> AppResult<()> {
             &runs,
             &out.join("figures"),
             &a.out,
+            a.field_scale,
         ));
         if a.fine && !a.three_d && scheme.subdir == RECOMMENDED.subdir {
             report.push_str(&convergence_section(a, &out.join("convergence"))?);
@@ -335,6 +337,7 @@ fn report_section(
     runs: &[(String, &RunResult)],
     figures: &std::path::Path,
     root: &std::path::Path,
+    field_scale: FieldScale,
 ) -> String {
     let mut s = format!("## {}\n\n", scheme.title);
     if !scheme.overrides.is_empty() {
@@ -342,17 +345,20 @@ fn report_section(
     }
     s.push_str(&report_text(runs));
     let f = relative_to(root, figures);
-    let _ = writeln!(s, "\nFigures: `{f}/max_stress_vs_time.png` (Fig. 7), `{f}/von_mises_waves.png` (Fig. 8), `{f}/fields_10us.png` (Fig. 9), `{f}/profile_10us.png` (Fig. 10).\n");
+    let _ = writeln!(s, "\nFigures: `{f}/max_stress_vs_time.png` (Fig. 7), `{f}/von_mises_waves.png` (Fig. 8), `{f}/fields_10us.png` (Fig. 9), `{f}/profile_10us.png` (Fig. 10).");
+    let fig9 = match field_scale {
+        FieldScale::Shared => "Fig. 9's three speeds share one per quantity",
+        FieldScale::PerPanel => "each panel of Fig. 9 has its own",
+    };
+    let _ = writeln!(
+        s,
+        "The field figures interpolate the stress with the SPH kernel, each particle at its own spacing, inside \
+         each gear's exact outline. Their colour scales end at the {} percentile of the values by area, and a \
+         triangle at the end of the colour bar gives each panel's peak above it; Fig. 8's panels share one scale, \
+         {fig9}.\n",
+        ordinal(SCALE_PERCENTILE)
+    );
     s
-}
-
-/// `path` as report.md names it: relative to `root`, the directory of the report, which holds every output of
-/// `reproduce` (`path` itself, were it not under `root`).
-pub(super) fn relative_to(root: &std::path::Path, path: &std::path::Path) -> String {
-    path.strip_prefix(root)
-        .unwrap_or(path)
-        .display()
-        .to_string()
 }
 
 /// The gear pair's data, from the first run's summary.

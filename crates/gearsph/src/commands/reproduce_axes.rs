@@ -6,10 +6,11 @@
 //! `F = v_rel sqrt(k m_eq)`, `m_eq = J1 J2 / (J1 r_b2^2 + J2 r_b1^2)`, at a quarter period
 //! `(pi / 2) sqrt(m_eq / k)`.
 
-use super::reproduce::{relative_to, ReproduceArgs};
+use super::reproduce::ReproduceArgs;
 use super::run_cmd::{command_line, embedded_case, print_result_line};
 use crate::case::{Case, ContactPointChoice};
 use crate::figures::{plot_lines, LinePlot, Series};
+use crate::report::relative_to;
 use crate::run::{run_case, RunOptions, RunResult};
 use crate::{model, AppError, AppResult};
 use gear::mesh_stiffness::{tooth_pair_stiffness, MeshStiffnessParams};

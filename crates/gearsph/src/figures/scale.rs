@@ -19,7 +19,7 @@ pub const SCALE_PERCENTILE: f64 = 99.0;
 fn weighted_percentile(mut samples: Vec<(f64, f64)>, percentile: f64) -> Option<f64> {
     samples.sort_by(|a, b| a.0.total_cmp(&b.0));
     let total: f64 = samples.iter().map(|s| s.1).sum();
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return None;
     }
     let target = percentile / 100.0 * total;

@@ -117,7 +117,7 @@ impl<'a> Panel<'a> {
 }
 
 /// `p` as an ordinal: "99th", "99.5th", "1st", "2nd", "3rd".
-fn ordinal(p: f64) -> String {
+pub fn ordinal(p: f64) -> String {
     if p.fract() != 0.0 {
         return format!("{p}th");
     }

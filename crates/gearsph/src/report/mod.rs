@@ -6,8 +6,8 @@ mod fields;
 mod outlines;
 
 pub use fields::{
-    field_images, field_pair, render_field_panels, wave_frames, wave_panels, FieldScale, Panel,
-    Quantity,
+    field_images, field_pair, ordinal, render_field_panels, wave_frames, wave_panels, FieldScale,
+    Panel, Quantity,
 };
 pub use outlines::GearOutlines;
 
@@ -25,6 +25,15 @@ fn us(t: &[f64]) -> Vec<f64> {
 
 fn mpa(v: &[f64]) -> Vec<f64> {
     v.iter().map(|x| x * MPA).collect()
+}
+
+/// `path` as a report names it: relative to `root`, the directory of the report, which holds every output the
+/// report names (`path` itself, were it not under `root`).
+pub fn relative_to(root: &Path, path: &Path) -> String {
+    path.strip_prefix(root)
+        .unwrap_or(path)
+        .display()
+        .to_string()
 }
 
 /// The frame closest to time `t`.

@@ -175,7 +175,7 @@ fn rigid_motion(a: &[[f64; 2]], b: &[[f64; 2]]) -> RigidMotion {
 /// least [`LATTICE_SHARE`] of them (modulo a quarter turn); zero when none is.
 fn lattice_angle(points: &[[f64; 2]], spacings: &[f64]) -> f64 {
     let cell = spacings.iter().copied().fold(0.0, f64::max);
-    if points.len() < 2 || !(cell > 0.0) {
+    if points.len() < 2 || cell.is_nan() || cell <= 0.0 {
         return 0.0;
     }
     let key = |p: &[f64; 2]| ((p[0] / cell).floor() as i64, (p[1] / cell).floor() as i64);
