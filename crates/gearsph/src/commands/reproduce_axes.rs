@@ -9,6 +9,7 @@
 use super::run_cmd::{command_line, embedded_case, print_result_line};
 use crate::case::{Case, ContactPointChoice};
 use crate::figures::{plot_lines, LinePlot, Series};
+use crate::report::relative_to;
 use crate::run::{run_case, RunOptions, RunResult};
 use crate::{model, AppError, AppResult};
 use gear::mesh_stiffness::{tooth_pair_stiffness, MeshStiffnessParams};
@@ -192,7 +193,8 @@ pub fn axes_section(
         s,
         "\nThe free sector's own small inertia sets its force history; on their axes the gears' inertias make the \
          impact slower and stronger. Figure: `{}`.",
-        figure.display()
+        // report.md lies in the study's folder, the parent of this section's.
+        relative_to(out.parent().unwrap_or(out), &figure)
     );
     Ok(s)
 }
