@@ -13,6 +13,7 @@ use sph::total_lagrangian::TlSettings;
 use sph::{BodySetup, Contact, ElasticMaterial, SolverSettings, Vector};
 
 use gears::gear_bodies;
+pub(crate) use gears::rim_depth_of;
 pub use gears::{gear_pair, GearHub, GearModel};
 
 /// A probe of a model: where it is and what it follows (`[[probe]]`).

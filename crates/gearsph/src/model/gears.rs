@@ -502,7 +502,12 @@ fn solid<const D: usize>(e: &gear::GearParticles3) -> GearBodyParticles<'_, D> {
 
 /// The depth of a gear's model below its root circle: to the bore (`bore` times the reference radius) for a
 /// gear on its axis, `rim` modules otherwise; the bore must leave room for the hub ring below the root circle.
-fn rim_depth_of(gp: &GearPairSpec, g: &gear::Gear, on_axis: bool, dx: f64) -> AppResult<f64> {
+pub(crate) fn rim_depth_of(
+    gp: &GearPairSpec,
+    g: &gear::Gear,
+    on_axis: bool,
+    dx: f64,
+) -> AppResult<f64> {
     if !on_axis {
         return Ok(gp.rim * gp.module);
     }

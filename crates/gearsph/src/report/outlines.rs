@@ -1,7 +1,7 @@
 //! The exact outlines of a gear pair's bodies as they are in each field frame, for the field figures.
 //!
 //! The outlines are the gear crate's (involute flanks, trochoidal fillets, tip and root lands, the rim or bore
-//! below), placed as the model places them (`model::gear_pair`; the rim depth as `model::gear_bodies` takes it).
+//! below), placed as the model places them (`model::gear_pair`, `model::rim_depth_of`).
 //! Two motions carry them onto the particles of a frame:
 //! - At set-up, a lattice model's driver is turned into touch with the driven gear (`model::touching_rotation`):
 //!   a fraction of a spacing at its flank, several pixels of a figure. The plane lattice is aligned with the
@@ -51,12 +51,7 @@ impl GearOutlines {
         ];
         let mut rings: [Vec<Vec<[f64; 2]>>; 2] = Default::default();
         for (k, (g, pose, on_axis)) in gears.into_iter().enumerate() {
-            // A gear on its axis is modelled from its bore, one held at its rim (or free) `rim` modules below its
-            // root circle.
-            let rim = match on_axis {
-                true => g.root_radius() - gp.bore * g.reference_radius(),
-                false => gp.rim * gp.module,
-            };
+            let rim = model::rim_depth_of(gp, g, on_axis, case.discretization.spacing)?;
             let key = ["gear_pair.driver", "gear_pair.driven"][k];
             let outline = g
                 .outline(teeth, rim)
