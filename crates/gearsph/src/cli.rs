@@ -60,21 +60,27 @@ pub fn run_args(args: &[String]) -> i32 {
     match dispatch(cli) {
         Ok(()) => 0,
         Err(e) => {
-            let mut printed = e.to_string();
-            eprintln!("error: {printed}");
-            // The causes the message does not already spell out (a typed cause is often quoted in full).
-            let mut source = std::error::Error::source(&e);
-            while let Some(s) = source {
-                let text = s.to_string();
-                if !printed.contains(&text) {
-                    eprintln!("  caused by: {text}");
-                    printed.push_str(&text);
-                }
-                source = s.source();
-            }
+            eprintln!("error: {}", error_message(&e));
             e.exit_code()
         }
     }
+}
+
+/// The message of an error with the causes it does not already spell out (a typed cause is often quoted in
+/// full), one `caused by:` line each: what the command line prints after `error: `.
+pub fn error_message(e: &crate::AppError) -> String {
+    let mut message = e.to_string();
+    let mut printed = message.clone();
+    let mut source = std::error::Error::source(e);
+    while let Some(s) = source {
+        let text = s.to_string();
+        if !printed.contains(&text) {
+            message.push_str(&format!("\n  caused by: {text}"));
+            printed.push_str(&text);
+        }
+        source = s.source();
+    }
+    message
 }
 
 fn dispatch(cli: Cli) -> crate::AppResult<()> {

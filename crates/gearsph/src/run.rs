@@ -1,6 +1,7 @@
 //! The run loop: builds the model, steps the solver, has the outputs recorded ([`crate::record`]) and written,
 //! and writes checkpoints, the summary and the figures (docs/architecture.md, "Outputs").
 
+mod describe;
 mod finish;
 mod start;
 mod state;
@@ -13,13 +14,13 @@ use crate::probes::{self, Probe};
 pub use crate::solver_choice::RunSolver;
 use crate::solver_choice::{with_solver, WithSolver};
 use crate::{AppError, AppResult};
-use sph::Kernel;
 use state::Run;
 use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 pub use crate::record::{FieldFrame, Profile, RunResult};
+pub use describe::{check_facts, describe_case};
 
 /// Distance up to which `min_body_distance_m` of history.csv is looked for, in spacings (the value written
 /// when no pair of particles of different bodies is closer).
@@ -79,6 +80,35 @@ pub struct RunControl {
     pub stop_at_time: Option<f64>,
     /// A fault to inject, to exercise the failure path (tests).
     pub fault: Option<Fault>,
+    /// Called every [`PROGRESS_EVERY_STEPS`] steps with how far the run has got (the Python package's
+    /// progress bar, which also sets [`RunControl::stop`] on a Ctrl-C). Called from the thread that runs the case.
+    pub progress: Option<ProgressHook>,
+}
+
+/// Steps between two progress reports (the progress bar's and [`RunControl::progress`]'s).
+pub const PROGRESS_EVERY_STEPS: u64 = 20;
+
+/// How far a run has got, for a progress report.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunProgress {
+    /// Simulated time, s.
+    pub time: f64,
+    /// The case's end time, s.
+    pub end_time: f64,
+    /// Steps taken since the run began (a resumed run counts those before its checkpoint too).
+    pub steps: u64,
+    /// Throughput of this segment (the run, or the resume) so far, particle-steps per second.
+    pub particle_steps_per_second: f64,
+}
+
+/// A callback that receives [`RunProgress`] reports.
+#[derive(Clone)]
+pub struct ProgressHook(pub Arc<dyn Fn(RunProgress) + Send + Sync>);
+
+impl std::fmt::Debug for ProgressHook {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("ProgressHook")
+    }
 }
 
 /// A fault injected into a run through the solver's `particles_mut`, to exercise the failure path.
@@ -157,18 +187,6 @@ fn dispatch(
     with_solver(case, run)
 }
 
-/// A short description of a model and its cost, for `gearsph check`.
-pub fn describe_case(case: &Case) -> AppResult<String> {
-    struct Describe<'a>(&'a Case);
-    impl WithSolver for Describe<'_> {
-        type Output = String;
-        fn with<S: RunSolver<D>, const D: usize>(self) -> AppResult<String> {
-            describe::<S, D>(self.0)
-        }
-    }
-    with_solver(case, Describe(case))
-}
-
 /// The case-file name of the contact between bodies (`solver.contact`).
 fn contact_name(case: &Case) -> &'static str {
     case.solver.contact.name()
@@ -182,94 +200,6 @@ fn build_solver<S: RunSolver<D>, const D: usize>(
     let solver = S::build(&model).map_err(AppError::Setup)?;
     let probes = probes::set_up(&model, &solver)?;
     Ok((model, solver, probes))
-}
-
-fn describe<S: RunSolver<D>, const D: usize>(case: &Case) -> AppResult<String> {
-    let (model, solver, probes) = build_solver::<S, D>(case)?;
-    let mut s = String::new();
-    s.push_str(&format!(
-        "case: {}\n",
-        if case.title.is_empty() {
-            "(untitled)"
-        } else {
-            &case.title
-        }
-    ));
-    s.push_str(&format!(
-        "dimension: {D}, kernel: {}, spacing: {:.4} mm\n",
-        <S::Kernel as Kernel>::NAME,
-        case.discretization.spacing * 1e3
-    ));
-    s.push_str(&format!(
-        "formulation: {}, contact: {}\n",
-        S::FORMULATION_NAME,
-        contact_name(case)
-    ));
-    for (b, setup) in model.bodies.iter().enumerate() {
-        let fixed = setup.fixed.iter().filter(|&&f| f).count();
-        s.push_str(&format!(
-            "body {b} `{}`: {} particles ({} held), c_p = {:.1} m/s\n",
-            setup.name,
-            setup.positions.len(),
-            fixed,
-            solver.bodies()[b].sound_speed
-        ));
-    }
-    for hub in solver.hubs() {
-        let (c, p) = (hub.centre(), solver.particles());
-        let mut member = vec![false; p.len()];
-        hub.members()
-            .iter()
-            .for_each(|&i| member[i as usize] = true);
-        // The elastic particles turn with the hub too: with them, the whole body's moment of inertia.
-        let elastic: f64 = (0..p.len())
-            .filter(|&i| p.body[i] as usize == hub.body() && !member[i])
-            .map(|i| {
-                p.mass[i] * ((p.position[i][0] - c[0]).powi(2) + (p.position[i][1] - c[1]).powi(2))
-            })
-            .sum();
-        let hub_inertia = hub.own_inertia() + hub.added_inertia();
-        let per_m = if D == 2 { " per m" } else { "" };
-        s.push_str(&format!(
-            "body {} on its axis at ({:.4}, {:.4}) mm: hub of {} particles, inertia {:.4e} kg m^2{per_m} (hub and \
-             lumped {:.4e}), torque {:.4e} N m{per_m}{}\n",
-            hub.body(),
-            c[0] * 1e3,
-            c[1] * 1e3,
-            hub.member_count(),
-            hub_inertia + elastic,
-            hub_inertia,
-            hub.torque(),
-            if hub.is_locked() { ", held" } else { "" }
-        ));
-    }
-    if let Some(g) = &model.gear {
-        let (r1, r2) = g.pair.working_pitch_radii();
-        s.push_str(&format!(
-            "gear pair: a_w = {:.4} mm, alpha_w = {:.4} deg, eps_alpha = {:.4}, working pitch radii {:.4} / {:.4} mm, \
-             driver omega = {:.4} rad/s\n",
-            g.pair.centre_distance() * 1e3,
-            g.pair.working_pressure_angle().to_degrees(),
-            g.pair.contact_ratio(),
-            r1 * 1e3,
-            r2 * 1e3,
-            g.driver_omega
-        ));
-    }
-    s.push_str(&probes::describe(&probes, &model));
-    let n = solver.particles().len();
-    let dt = solver.nominal_dt();
-    let steps = (case.solver.end_time / dt).ceil();
-    s.push_str(&format!(
-        "particles: {n}, dt = {:.3e} s, steps = {:.0}, particle-steps = {:.3e}\n",
-        dt,
-        steps,
-        steps * n as f64
-    ));
-    if let Some(w) = long_run_warning(steps * n as f64) {
-        s.push_str(&format!("warning: {w}\n"));
-    }
-    Ok(s)
 }
 
 /// The warning for a run of `particle_steps` particle-steps if it is long (above [`LONG_RUN_PARTICLE_STEPS`]),

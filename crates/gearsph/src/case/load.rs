@@ -3,12 +3,22 @@
 use super::{embedded, Case, DEFAULT_CASE};
 use std::path::Path;
 
-/// Loads a case: the file at `path`; if no such file exists, the embedded case of that name; without a path, the
-/// embedded [`DEFAULT_CASE`]. Returns the case and its stem (the file stem or the embedded name), which names the
-/// default output directory.
-pub fn load_case(path: Option<&Path>, overrides: &[String]) -> crate::AppResult<(Case, String)> {
+/// The text of a case and where it came from.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CaseSource {
+    /// The case file's TOML.
+    pub text: String,
+    /// Where it came from, for messages: the path, or "embedded case NAME".
+    pub origin: String,
+    /// The file stem or the embedded name, which names the default output directory.
+    pub stem: String,
+}
+
+/// Finds a case: the file at `path`; if no such file exists, the embedded case of that name; without a path, the
+/// embedded [`DEFAULT_CASE`].
+pub fn case_source(path: Option<&Path>) -> crate::AppResult<CaseSource> {
     let Some(path) = path else {
-        return load_embedded(DEFAULT_CASE, overrides);
+        return embedded_source(DEFAULT_CASE);
     };
     if path.is_file() {
         let text = std::fs::read_to_string(path).map_err(|e| crate::AppError::io(path, e))?;
@@ -16,8 +26,11 @@ pub fn load_case(path: Option<&Path>, overrides: &[String]) -> crate::AppResult<
             || DEFAULT_CASE.to_string(),
             |s| s.to_string_lossy().into_owned(),
         );
-        let case = Case::from_toml(&text, &path.display().to_string(), overrides)?;
-        return Ok((case, stem));
+        return Ok(CaseSource {
+            text,
+            origin: path.display().to_string(),
+            stem,
+        });
     }
     if path.exists() {
         return Err(crate::AppError::bad_input(format!(
@@ -28,7 +41,7 @@ pub fn load_case(path: Option<&Path>, overrides: &[String]) -> crate::AppResult<
     let name = path.to_string_lossy();
     let name = name.strip_suffix(".toml").unwrap_or(&name);
     if embedded::get(name).is_some() {
-        return load_embedded(name, overrides);
+        return embedded_source(name);
     }
     Err(crate::AppError::bad_input(format!(
         "case file `{}` not found, and it is not the name of an embedded case ({})",
@@ -37,9 +50,25 @@ pub fn load_case(path: Option<&Path>, overrides: &[String]) -> crate::AppResult<
     )))
 }
 
-fn load_embedded(name: &str, overrides: &[String]) -> crate::AppResult<(Case, String)> {
-    let e = embedded::get(name)
-        .ok_or_else(|| crate::AppError::bad_input(format!("no embedded case `{name}`")))?;
-    let case = Case::from_toml(e.text, &format!("embedded case {}", e.name), overrides)?;
-    Ok((case, e.name.to_string()))
+/// The embedded case `name`.
+pub fn embedded_source(name: &str) -> crate::AppResult<CaseSource> {
+    let e = embedded::get(name).ok_or_else(|| {
+        crate::AppError::bad_input(format!(
+            "no embedded case `{name}`; allowed: {}",
+            embedded::names().join(", ")
+        ))
+    })?;
+    Ok(CaseSource {
+        text: e.text.to_string(),
+        origin: format!("embedded case {}", e.name),
+        stem: e.name.to_string(),
+    })
+}
+
+/// Loads a case ([`case_source`]) with `overrides` applied. Returns the case and its stem (the file stem or the
+/// embedded name), which names the default output directory.
+pub fn load_case(path: Option<&Path>, overrides: &[String]) -> crate::AppResult<(Case, String)> {
+    let source = case_source(path)?;
+    let case = Case::from_toml(&source.text, &source.origin, overrides)?;
+    Ok((case, source.stem))
 }

@@ -38,7 +38,7 @@ pub use gear_pair::{
     AxisSpec, ContactPointChoice, DrivenFixed, DrivenSpec, DriverSpec, GearPairSpec, Inertia,
     TeethModelled,
 };
-pub use load::load_case;
+pub use load::{case_source, embedded_source, load_case, CaseSource};
 pub use probes::{ProbeFollow, ProbeSpec};
 use problem::syntax_problem;
 pub use problem::{CaseError, Problem};

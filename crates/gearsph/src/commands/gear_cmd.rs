@@ -377,8 +377,8 @@ fn print_json(v: &Value) -> AppResult<()> {
     Ok(())
 }
 
-/// `gearsph gear`: prints a gear's data, and writes `--export` if given.
-pub fn gear_command(args: &GearArgs) -> AppResult<()> {
+/// The gear of `args`, with its `--export` written if given.
+fn gear_and_export(args: &GearArgs) -> AppResult<Gear> {
     let rack = args.rack.rack();
     let g = make_gear(
         args.module,
@@ -395,6 +395,17 @@ pub fn gear_command(args: &GearArgs) -> AppResult<()> {
         let note = write_export(&g, args, &path, kind)?;
         eprintln!("wrote {} ({note})", path.display());
     }
+    Ok(g)
+}
+
+/// What `gearsph gear --json` prints (and writes `--export` if given).
+pub fn gear_data(args: &GearArgs) -> AppResult<Value> {
+    Ok(gear_json(&gear_and_export(args)?))
+}
+
+/// `gearsph gear`: prints a gear's data, and writes `--export` if given.
+pub fn gear_command(args: &GearArgs) -> AppResult<()> {
+    let g = gear_and_export(args)?;
     if args.json {
         print_json(&gear_json(&g))
     } else {
@@ -501,8 +512,8 @@ fn write_export(g: &Gear, args: &GearArgs, path: &Path, kind: ExportKind) -> App
     }
 }
 
-/// `gearsph pair`: prints the data of two gears in mesh.
-pub fn pair_command(args: &PairArgs) -> AppResult<()> {
+/// The pair of `args`, and its ISO 6336 rating when `--line-load` is given.
+fn pair_and_rating(args: &PairArgs) -> AppResult<(GearPair, Option<IsoRating>, IsoMaterial)> {
     let rack = args.rack.rack();
     let x = args.profile_shift.clone().unwrap_or_else(|| vec![0.0, 0.0]);
     let driver = make_gear(
@@ -534,13 +545,25 @@ pub fn pair_command(args: &PairArgs) -> AppResult<()> {
         Some(w) => Some(rating(&p, w, material).map_err(|e| AppError::gear("ISO 6336 rating", e))?),
         None => None,
     };
-    if args.json {
-        let mut v = pair_json(&p);
-        if let Some(r) = &iso {
-            v["iso"] = iso_json(r, &material);
-        }
-        return print_json(&v);
+    Ok((p, iso, material))
+}
+
+/// What `gearsph pair --json` prints.
+pub fn pair_data(args: &PairArgs) -> AppResult<Value> {
+    let (p, iso, material) = pair_and_rating(args)?;
+    let mut v = pair_json(&p);
+    if let Some(r) = &iso {
+        v["iso"] = iso_json(r, &material);
     }
+    Ok(v)
+}
+
+/// `gearsph pair`: prints the data of two gears in mesh.
+pub fn pair_command(args: &PairArgs) -> AppResult<()> {
+    if args.json {
+        return print_json(&pair_data(args)?);
+    }
+    let (p, iso, _) = pair_and_rating(args)?;
     let (rw1, rw2) = p.working_pitch_radii();
     let mm = |v: f64| format!("{:.4}", v * 1e3);
     let mut rows: Vec<(String, String, &'static str)> = vec![

@@ -157,10 +157,34 @@ fn progress(done: usize, total: usize) {
     }
 }
 
-/// Runs the analysis and writes its outputs.
-pub fn mesh_command(a: &MeshArgs) -> AppResult<()> {
-    set_threads(a.threads)?;
+/// What a finished mesh analysis wrote: its directory, its summary.json, and the analysis itself.
+pub struct MeshStudy {
+    /// The output directory (mesh.csv, summary.json, figures).
+    pub out: PathBuf,
+    /// The contents of summary.json.
+    pub summary: serde_json::Value,
+    /// The analysis.
+    pub result: crate::mesh::MeshResult,
+}
+
+/// Runs the analysis of `a` (its thread count aside) and writes its outputs; `progress(done, total)` is told of
+/// each position solved.
+pub fn mesh_study(a: &MeshArgs, progress: Option<fn(usize, usize)>) -> AppResult<MeshStudy> {
     let (case, stem) = load_case(a.case.as_deref(), &a.set)?;
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("{stem}-mesh")));
+    mesh_case(&case, a, &out, progress)
+}
+
+/// Runs the analysis of `case` with the load and options of `a` into `out`.
+pub fn mesh_case(
+    case: &crate::case::Case,
+    a: &MeshArgs,
+    out: &std::path::Path,
+    progress: Option<fn(usize, usize)>,
+) -> AppResult<MeshStudy> {
     let load = match (a.line_load, a.torque) {
         (Some(w), _) => MeshLoad::LineLoad(w),
         (None, Some(t)) => MeshLoad::Torque(t),
@@ -170,25 +194,21 @@ pub fn mesh_command(a: &MeshArgs) -> AppResult<()> {
             ))
         }
     };
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join(format!("{stem}-mesh")));
-    crate::output::prepare_dir(&out, a.force)?;
+    crate::output::prepare_dir(out, a.force)?;
     let opts = MeshOptions {
         load,
         positions: a.positions,
         roll_angles: None,
         max_iterations: a.max_iterations,
-        progress: Some(progress),
+        progress,
         tangent: if a.full_tangent {
             TangentMode::Full
         } else {
             TangentMode::Split
         },
     };
-    let result = run_mesh(&case, &opts)?;
-    write_mesh_csv(&result, &out)?;
+    let result = run_mesh(case, &opts)?;
+    write_mesh_csv(&result, out)?;
     let material = case
         .gear_pair
         .as_ref()
@@ -203,13 +223,26 @@ pub fn mesh_command(a: &MeshArgs) -> AppResult<()> {
         material.youngs_modulus,
         material.poisson_ratio,
     )?;
-    let s = summary(&result, extra);
-    let text = serde_json::to_string_pretty(&s).map_err(|e| AppError::bad_input(e.to_string()))?;
+    let summary = summary(&result, extra);
+    let text =
+        serde_json::to_string_pretty(&summary).map_err(|e| AppError::bad_input(e.to_string()))?;
     write_atomic(&out.join("summary.json"), text.as_bytes())?;
-    write_figures(&result, &out)?;
+    write_figures(&result, out)?;
+    Ok(MeshStudy {
+        out: out.to_path_buf(),
+        summary,
+        result,
+    })
+}
+
+/// Runs the analysis and writes its outputs.
+pub fn mesh_command(a: &MeshArgs) -> AppResult<()> {
+    set_threads(a.threads)?;
+    let study = mesh_study(a, Some(progress))?;
+    let result = &study.result;
     println!(
         "{}: {} positions, {} particles each, mean mesh stiffness {:.3} N/(mm um), in {:.1} s",
-        out.display(),
+        study.out.display(),
         result.points.len(),
         result.particles,
         1e-9 * result.mean_stiffness(),

@@ -2,7 +2,7 @@
 
 use crate::case::{embedded, load_case, Case};
 use crate::error::EXIT_INTERRUPTED;
-use crate::run::{describe_case, run_case_with, RunControl, RunOptions};
+use crate::run::{check_facts, describe_case, run_case_with, RunControl, RunOptions};
 use crate::{AppError, AppResult};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -57,6 +57,9 @@ pub struct CheckArgs {
     /// Override a case key (dotted path = TOML value); repeatable.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// Print the model and its cost as JSON (bodies, hubs, gear pair, probes, particles, dt, steps, warnings).
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Arguments of `gearsph init`.
@@ -172,6 +175,13 @@ fn time_label(t: f64) -> String {
 /// Validates a case and prints the model and the run's cost.
 pub fn check_command(a: &CheckArgs) -> AppResult<()> {
     let (case, _) = load_case(a.case.as_deref(), &a.set)?;
+    if a.json {
+        let facts = check_facts(&case)?;
+        let text = serde_json::to_string_pretty(&facts)
+            .map_err(|e| AppError::bad_input(format!("JSON output: {e}")))?;
+        println!("{text}");
+        return Ok(());
+    }
     for w in case.warnings() {
         println!("warning: {w}");
     }

@@ -3,7 +3,10 @@
 //! last good state, and the faults injected on purpose; then the step.
 
 use super::state::Run;
-use super::{Fault, RunSolver, BODY_DISTANCE_SEARCH_SPACINGS, LAST_GOOD_EVERY_STEPS, TIME_SLACK};
+use super::{
+    Fault, RunProgress, RunSolver, BODY_DISTANCE_SEARCH_SPACINGS, LAST_GOOD_EVERY_STEPS,
+    PROGRESS_EVERY_STEPS, TIME_SLACK,
+};
 use crate::failure::{
     interpenetration, solver_failure, surface_interpenetration, Failure, INTERPENETRATION_SPACINGS,
 };
@@ -85,9 +88,13 @@ impl<S: RunSolver<D>, const D: usize> Run<'_, S, D> {
             if let Err(e) = self.solver.step() {
                 break Outcome::Failed(solver_failure(&e, good, &self.names));
             }
-            if self.solver.step_count() % 20 == 0 {
+            if self.solver.step_count() % PROGRESS_EVERY_STEPS == 0 {
+                let progress = self.progress(first_step);
                 if let Some(b) = &bar {
-                    self.show_progress(b, first_step);
+                    show_progress(b, &progress);
+                }
+                if let Some(hook) = &self.control.progress {
+                    (hook.0)(progress);
                 }
             }
         };
@@ -191,18 +198,27 @@ impl<S: RunSolver<D>, const D: usize> Run<'_, S, D> {
                 .is_some_and(|ts| t >= ts - TIME_SLACK)
     }
 
-    /// The simulated time and the throughput since `first_step` on the progress bar.
-    fn show_progress(&self, b: &indicatif::ProgressBar, first_step: u64) {
-        let end = self.case.solver.end_time;
-        b.set_position((self.solver.time() / end * 1000.0) as u64);
-        let rate = self.particles as f64 * (self.solver.step_count() - first_step) as f64
-            / self.segment.elapsed().as_secs_f64();
-        b.set_message(format!(
-            "t = {:.2} us, {:.2e} particle-steps/s",
-            self.solver.time() * 1e6,
-            rate
-        ));
+    /// How far the run has got, with the throughput since `first_step` (this segment's first).
+    fn progress(&self, first_step: u64) -> RunProgress {
+        RunProgress {
+            time: self.solver.time(),
+            end_time: self.case.solver.end_time,
+            steps: self.solver.step_count(),
+            particle_steps_per_second: self.particles as f64
+                * (self.solver.step_count() - first_step) as f64
+                / self.segment.elapsed().as_secs_f64(),
+        }
     }
+}
+
+/// The simulated time and the throughput on the progress bar.
+fn show_progress(b: &indicatif::ProgressBar, p: &RunProgress) {
+    b.set_position((p.time / p.end_time * 1000.0) as u64);
+    b.set_message(format!(
+        "t = {:.2} us, {:.2e} particle-steps/s",
+        p.time * 1e6,
+        p.particle_steps_per_second
+    ));
 }
 
 /// The storage index of the particle with model index `particle`.
