@@ -193,3 +193,25 @@ fn summary_compares_with_the_potential_energy_model() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A static solve that does not converge is a failed analysis (exit code 3), saying where, with the residual
+/// reached; never bad input (exit 2) nor an off-target point.
+#[test]
+fn a_solve_that_does_not_converge_fails_with_exit_3_and_says_where() {
+    let case = ci_case();
+    let opts = MeshOptions {
+        load: MeshLoad::LineLoad(2e5),
+        positions: 1,
+        roll_angles: None,
+        max_iterations: 1,
+        progress: None,
+        tangent: TangentMode::Split,
+    };
+    let err = run_mesh(&case, &opts).unwrap_err();
+    assert_eq!(err.exit_code(), 3, "{err}");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("at roll angle") && msg.contains("residual"),
+        "{msg}"
+    );
+}

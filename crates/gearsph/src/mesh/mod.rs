@@ -23,6 +23,9 @@ use sph::{Kernel, Vector};
 
 /// The relative load error at which a position is accepted.
 pub const LOAD_TOLERANCE: f64 = 0.01;
+/// Approaches (the first guess and its secant corrections) within which a position must reach its load; a
+/// position that does not is a failed analysis (exit code 3), not an off-target point.
+pub const LOAD_TRIES: usize = 8;
 /// The residual (out-of-balance forces over the load) at which a static solve stops.
 pub const RESIDUAL_TOLERANCE: f64 = 1e-4;
 /// Teeth modelled per gear at least: the reference pair and its neighbours.
@@ -256,7 +259,8 @@ fn solve_position<K: Kernel>(
     };
     let mut evaluations = 0;
     let mut load = 0.0;
-    for _ in 0..8 {
+    let mut reached = false;
+    for _ in 0..LOAD_TRIES {
         if step != 0.0 {
             *approach += step;
             problem.turn_body(0, &centre, spin * step / r_b1);
@@ -271,25 +275,38 @@ fn solve_position<K: Kernel>(
                 opts.max_iterations,
             )
             .map_err(|e| {
-                AppError::bad_input(format!(
-                    "at roll angle {:.3} deg: {e}",
-                    at.roll.to_degrees()
+                AppError::SimulationFailed(format!(
+                    "at roll angle {:.3} deg, approach {:.4e} m: {e}",
+                    at.roll.to_degrees(),
+                    *approach
                 ))
             })?;
         evaluations += solved.iterations + solved.assemblies;
         load = line_of_action_load(problem.solver(), spin, r_b1);
         if load.is_nan() || load <= 0.0 {
-            return Err(AppError::bad_input(format!(
+            return Err(AppError::SimulationFailed(format!(
                 "at roll angle {:.3} deg the flanks carry no load after an approach of {:.3e} m",
                 at.roll.to_degrees(),
                 *approach
             )));
         }
         if (load / at.target - 1.0).abs() < LOAD_TOLERANCE {
+            reached = true;
             break;
         }
         // The secant through the origin (the mesh is nearly linear at this load), at most doubling the approach.
         step = *approach * (at.target / load - 1.0).min(1.0);
+    }
+    if !reached {
+        return Err(AppError::SimulationFailed(format!(
+            "at roll angle {:.3} deg the load was not reached in {LOAD_TRIES} approaches: {:.6e} N/m of the \
+             target {:.6e} N/m (within {:.1e} asked) at an approach of {:.4e} m",
+            at.roll.to_degrees(),
+            load,
+            at.target,
+            LOAD_TOLERANCE,
+            *approach
+        )));
     }
     let residual = problem.residual(load);
     let solver = problem.solver();
