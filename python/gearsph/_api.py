@@ -80,19 +80,9 @@ def gear(
 ) -> dict[str, Any]:
     """A gear's ISO 21771 data, equal to ``gearsph gear ... --json`` (SI units). ``module`` in metres or with a
     unit (``"4mm"``); ``export`` also writes the outline (.svg, .csv) or the particles (.pdb, .vtu)."""
-    args = _flags(
-        module=module,
-        teeth=teeth,
-        pressure_angle_deg=pressure_angle_deg,
-        profile_shift=profile_shift,
-        addendum=addendum,
-        dedendum=dedendum,
-        root_radius=root_radius,
-        export=os.fspath(export) if export is not None else None,
-        spacing=spacing,
-        teeth_modelled=teeth_modelled,
-        rim=rim,
-    )
+    options = dict(locals())
+    options["export"] = os.fspath(export) if export is not None else None
+    args = _flags(**options)
     return json.loads(_native.gear(args))
 
 
@@ -112,20 +102,10 @@ def pair(
 ) -> dict[str, Any]:
     """The data of a gear pair, equal to ``gearsph pair ... --json``; with ``line_load`` (N/m, or ``"200N/mm"``)
     its ISO 6336 numbers under ``iso``."""
-    args = _flags(
-        module=module,
-        teeth=tuple(teeth),
-        profile_shift=tuple(profile_shift) if profile_shift is not None else None,
-        pressure_angle_deg=pressure_angle_deg,
-        addendum=addendum,
-        dedendum=dedendum,
-        root_radius=root_radius,
-        center_distance=center_distance,
-        backlash=backlash,
-        line_load=line_load,
-        youngs_modulus=youngs_modulus,
-        poisson_ratio=poisson_ratio,
-    )
+    options = dict(locals())
+    options["teeth"] = tuple(teeth)
+    options["profile_shift"] = tuple(profile_shift) if profile_shift is not None else None
+    args = _flags(**options)
     return json.loads(_native.pair(args))
 
 

@@ -7,7 +7,7 @@ use crate::progress::Watch;
 use crate::threads::with_threads;
 use gearsph::cli::{Cli, Command};
 use gearsph::commands::resume::resume_dir;
-use gearsph::run::{run_case_with, RunOptions, RunResult};
+use gearsph::run::{run_case_with, RunControl, RunOptions, RunResult};
 use gearsph::{AppError, AppResult};
 use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
@@ -21,6 +21,30 @@ fn finish(watch: &Watch, outcome: AppResult<RunResult>) -> PyResult<String> {
             PyKeyboardInterrupt::new_err("the run was stopped; its checkpoint is written")
         })),
         Err(e) => Err(watch.take_raised().unwrap_or_else(|| to_py(e))),
+    }
+}
+
+/// Runs `work` with a watch on `progress` and a Ctrl-C, on `threads` threads; returns the summary as JSON text.
+fn watched(
+    py: Python<'_>,
+    threads: Option<usize>,
+    progress: Option<Py<PyAny>>,
+    work: impl FnOnce(&RunControl) -> AppResult<RunResult> + Send,
+) -> PyResult<String> {
+    let watch = Watch::new(progress);
+    let control = watch.control();
+    let outcome = watch.watch(py, || guarded(|| with_threads(threads, || work(&control))));
+    finish(&watch, outcome)
+}
+
+/// The options of a run from Python: no progress bar of the command line's (the package draws its own).
+fn options(out: PathBuf, force: bool, figures: bool, command_line: String) -> RunOptions {
+    RunOptions {
+        out_dir: out,
+        force,
+        progress: false,
+        figures,
+        command_line,
     }
 }
 
@@ -42,19 +66,10 @@ pub fn run(
     command_line: String,
 ) -> PyResult<String> {
     let case = parse(text, origin, &overrides).map_err(to_py)?;
-    let opts = RunOptions {
-        out_dir: out,
-        force,
-        progress: false,
-        figures,
-        command_line,
-    };
-    let watch = Watch::new(progress);
-    let control = watch.control();
-    let outcome = watch.watch(py, || {
-        guarded(|| with_threads(threads, || run_case_with(&case, &opts, &control)))
-    });
-    finish(&watch, outcome)
+    let opts = options(out, force, figures, command_line);
+    watched(py, threads, progress, |control| {
+        run_case_with(&case, &opts, control)
+    })
 }
 
 /// Continues the run in `out` from its checkpoint; returns its summary.json as JSON text.
@@ -68,19 +83,8 @@ pub fn resume(
     progress: Option<Py<PyAny>>,
     command_line: String,
 ) -> PyResult<String> {
-    let opts = RunOptions {
-        out_dir: out,
-        force: false,
-        progress: false,
-        figures,
-        command_line,
-    };
-    let watch = Watch::new(progress);
-    let control = watch.control();
-    let outcome = watch.watch(py, || {
-        guarded(|| with_threads(threads, || resume_dir(&opts, &control)))
-    });
-    finish(&watch, outcome)
+    let opts = options(out, false, figures, command_line);
+    watched(py, threads, progress, |control| resume_dir(&opts, control))
 }
 
 /// Parses the arguments of one subcommand as the command line does (`args` without the program name).
