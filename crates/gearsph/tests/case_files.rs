@@ -875,3 +875,26 @@ fn cantilever_mode_is_the_clamped_free_first_mode() {
         .collect();
     assert!(v.windows(2).all(|w| w[1] > w[0]));
 }
+
+/// `gear_pair.rim` does not shape gears that are both on their axes (each goes from its bore to its tips): a
+/// rim set there is said to be unused; on the held-rim pair it is used and nothing is said.
+#[test]
+fn a_rim_with_both_gears_on_their_axes_is_warned_unused() {
+    let axes = gearsph::case::embedded::get("gears-on-axes").unwrap().text;
+    let set = |text: &str, o: &[&str]| {
+        let o: Vec<String> = o.iter().map(|s| s.to_string()).collect();
+        Case::from_toml(text, "case", &o).unwrap().warnings()
+    };
+    let warned = set(axes, &["gear_pair.rim=2.0"]);
+    assert!(
+        warned
+            .iter()
+            .any(|w| w.starts_with("gear_pair.rim = 2") && w.contains("not used")),
+        "{warned:?}"
+    );
+    assert!(set(axes, &[]).iter().all(|w| !w.contains("gear_pair.rim")));
+    let paper = gearsph::case::embedded::get("paper-240rpm").unwrap().text;
+    assert!(set(paper, &["gear_pair.rim=2.0"])
+        .iter()
+        .all(|w| !w.contains("gear_pair.rim")));
+}

@@ -586,6 +586,16 @@ pub(super) fn warnings(case: &Case) -> Vec<String> {
     if case.gear_pair.is_none() && !o.profile_times.is_empty() {
         w.push("output.profile_times is ignored: the case has no gear pair".to_string());
     }
+    if let Some(gp) = &case.gear_pair {
+        let both_on_axes = gp.driver_axis().is_some() && gp.driven_axis().is_some();
+        if both_on_axes && gp.rim != GearPairSpec::paper().rim {
+            w.push(format!(
+                "gear_pair.rim = {} is not used: both gears are on their axes, so each is modelled from its bore \
+                 (gear_pair.bore) to its tips",
+                fmt(gp.rim)
+            ));
+        }
+    }
     let dx = case.discretization.spacing;
     if let Some(g) = &case.gear_pair {
         if dx > 0.0 && g.module / dx < MIN_SPACINGS_PER_MODULE {
