@@ -13,21 +13,35 @@ import numpy as np
 
 from . import _native
 
-try:  # pandas is optional: without it, tables are dictionaries of numpy arrays.
-    import pandas as _pd
-except ImportError:  # pragma: no cover - exercised where pandas is missing
-    _pd = None
+# pandas is optional (without it, tables are dictionaries of numpy arrays) and imported when a table is first read:
+# it takes longer to import than the rest of the package.
+_pd: Any = ...
 
-# pandas before 3 parses floats to within an ulp unless asked for the round trip; pandas 3 parses them exactly by
-# default (and deprecates the argument).
-_EXACT_FLOATS = {"float_precision": "round_trip"} if _pd is not None and int(_pd.__version__.split(".")[0]) < 3 else {}
+
+def _pandas() -> Any:
+    """pandas, or None where it is not installed."""
+    global _pd
+    if _pd is ...:
+        try:
+            import pandas
+        except ImportError:  # pragma: no cover - exercised where pandas is missing
+            pandas = None
+        _pd = pandas
+    return _pd
+
+
+def _exact_floats(pd: Any) -> dict[str, str]:
+    """pandas before 3 parses floats to within an ulp unless asked for the round trip; pandas 3 parses them
+    exactly by default (and deprecates the argument)."""
+    return {"float_precision": "round_trip"} if int(pd.__version__.split(".")[0]) < 3 else {}
 
 
 def read_table(path: str | os.PathLike[str]) -> Any:
     """A CSV file of gearsph as a DataFrame, or a dictionary of numpy arrays without pandas. Numbers are read
     as the file writes them (shortest round-trip), so every value is the run's ``f64`` exactly."""
-    if _pd is not None:
-        return _pd.read_csv(path, **_EXACT_FLOATS)
+    pd = _pandas()
+    if pd is not None:
+        return pd.read_csv(path, **_exact_floats(pd))
     with open(path, newline="") as f:
         header = f.readline().strip().split(",")
         rows = [line.rstrip("\n").split(",") for line in f if line.strip()]
@@ -42,9 +56,10 @@ def read_table(path: str | os.PathLike[str]) -> Any:
 
 
 def _concat_profiles(tables: list[tuple[float, Any]]) -> Any:
-    if _pd is not None:
+    pd = _pandas()
+    if pd is not None:
         frames = [t.assign(time_s=time)[["time_s", *t.columns]] for time, t in tables]
-        return _pd.concat(frames, ignore_index=True) if frames else _pd.DataFrame()
+        return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
     out: dict[str, np.ndarray] = {}
     for time, t in tables:
         n = len(next(iter(t.values()))) if t else 0

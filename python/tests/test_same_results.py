@@ -108,3 +108,15 @@ def test_without_pandas_tables_are_dictionaries_of_the_same_numpy_arrays(tmp_pat
     for name in frame.columns:
         np.testing.assert_array_equal(plain[name], frame[name].to_numpy())
     assert list(probes["probe"]) == list(probe_frame["probe"])
+
+
+def test_profiles_are_the_profile_files_with_their_times(tmp_path):
+    case = (gearsph.Case.embedded("paper-240rpm").set("discretization.spacing", 0.5e-3)
+            .set("solver.end_time", 10.5e-6).set("output.profile_times", [5e-6, 10e-6]))
+    r = gearsph.run(case, out=tmp_path / "r", progress=False, figures=False)
+    profiles = r.profiles
+    assert sorted(set(profiles["time_s"])) == [5e-6, 10e-6]
+    for entry in r.summary["profiles"]:
+        rows = profiles[profiles["time_s"] == entry["time_s"]].drop(columns="time_s").reset_index(drop=True)
+        assert rows.equals(gearsph._results.read_table(tmp_path / "r" / entry["file"]))
+        assert rows["von_mises_pa"].max() == entry["max_von_mises_pa"]
