@@ -174,6 +174,7 @@ pub fn reproduce_command(a: &ReproduceArgs) -> AppResult<()> {
             let sector = study.last().map(|r| &r.result);
             report.push_str(&axes_section(
                 &a.set,
+                a.fine,
                 a.force,
                 &a.out.join("gears-on-axes"),
                 sector,

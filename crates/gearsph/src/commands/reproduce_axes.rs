@@ -19,6 +19,11 @@ use std::path::Path;
 /// How far past the lumped model's quarter period the run goes: far enough to pass the SPH peak.
 const RUN_QUARTER_PERIODS: f64 = 1.4;
 
+/// The spacing of the section's run, m, unless `reproduce --fine` (the case's own, 0.2 mm). Its peak contact
+/// force and the time of the peak agree with the 0.2 mm run's within 1.3% and 0.4% (5.9828e5 against 6.0606e5
+/// N/m, 53.06 against 52.86 us) at 30% of its particle-steps; 0.4 mm is 7.5% below (docs/performance.md).
+pub const AXES_SPACING: f64 = 0.3e-3;
+
 /// The lumped model of an impact on axes.
 struct LumpedImpact {
     /// Equivalent mass along the line of action, kg/m.
@@ -97,16 +102,21 @@ fn force_peak(r: &RunResult) -> (f64, f64) {
 }
 
 /// Runs the gears-on-axes case into `out` and returns its report section; `set`: the `--set` overrides of every
-/// run, `force`: overwrite existing outputs; `sector` is the 240 rpm run of the free driver sector against the
-/// held rim (the recommended scheme), if it was run, for comparison.
+/// run, `fine`: at the case's own spacing rather than [`AXES_SPACING`], `force`: overwrite existing outputs;
+/// `sector` is the 240 rpm run of the free driver sector against the held rim (the recommended scheme), if it was
+/// run, for comparison.
 pub fn axes_section(
     set: &[String],
+    fine: bool,
     force: bool,
     out: &Path,
     sector: Option<&RunResult>,
 ) -> AppResult<String> {
     // Three teeth per gear: a one-tooth sector held at its radial cuts is stiffer than a tooth of the whole gear.
     let mut overrides = vec!["gear_pair.teeth=3".to_string()];
+    if !fine {
+        overrides.push(format!("discretization.spacing={AXES_SPACING:e}"));
+    }
     overrides.extend(set.iter().cloned());
     let probe = embedded_case("gears-on-axes", &overrides)?;
     let lumped = lumped_impact(&probe)?;
@@ -146,8 +156,9 @@ pub fn axes_section(
     );
     let _ = writeln!(
         s,
-        "| SPH, gears on their axes ({} particles) | {peak:.4e} ({:+.1}%) | {:.2} ({:+.1}%) |",
+        "| SPH, gears on their axes ({} particles, dx {} mm) | {peak:.4e} ({:+.1}%) | {:.2} ({:+.1}%) |",
         r.summary["particles"],
+        case.discretization.spacing * 1e3,
         100.0 * (peak / f_model - 1.0),
         at * 1e6,
         100.0 * (at / t_model - 1.0)
