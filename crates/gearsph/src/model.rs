@@ -245,6 +245,7 @@ fn simple_body<const D: usize>(
         fixed,
         surface: Vec::new(),
         contact_surface: crate::surfaces::shape_surface::<D>(&b.shape, &positions, dx),
+        contact_mesh: Vec::new(),
         hub: None,
     })
 }

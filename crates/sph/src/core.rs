@@ -21,7 +21,7 @@ use crate::contact::{
 };
 use crate::equations::constitutive::invariants;
 use crate::equations::pair::KernelRadii;
-use crate::equations::surface_contact::SurfaceChain;
+use crate::equations::surface_contact::{SurfaceChain, SurfaceMesh};
 use crate::equations::FieldsView;
 use crate::error::{FailureSite, SphError};
 use crate::integrator;
@@ -57,11 +57,13 @@ pub struct Core<const D: usize> {
 
 impl<const D: usize> Core<D> {
     /// The core of a set-up: its contact model built from the settings' contact, with the bodies' contact
-    /// surfaces (`surfaces[b]`, indices into body b's particles, of `body_sizes[b]`) and, for the
+    /// surfaces (`surfaces[b]`, 2D chains, and `meshes[b]`, 3D triangles, indices into body b's particles, of
+    /// `body_sizes[b]`) and, for the
     /// total-Lagrangian formulation, its reference configuration; and the rigid hubs.
     pub(crate) fn new(
         setup: Setup<D>,
         surfaces: &[Vec<SurfaceChain<D>>],
+        meshes: &[Vec<SurfaceMesh<D>>],
         body_sizes: &[usize],
         reference: Option<ReferenceGeometry<'_, D>>,
         hubs: Vec<Hub<D>>,
@@ -83,6 +85,7 @@ impl<const D: usize> Core<D> {
                     bodies: &bodies,
                     particles: &setup.particles,
                     surfaces,
+                    meshes,
                     body_sizes,
                     graded: setup.graded,
                     reference,

@@ -102,6 +102,10 @@ pub struct BodySetup<const D: usize> {
     /// The body's contact surface for the surface contact ([`crate::equations::surface_contact`]; empty:
     /// none), particle indices into `positions`.
     pub contact_surface: Vec<crate::equations::surface_contact::SurfaceChain<D>>,
+    /// The body's triangulated contact surface for the surface contact in 3D
+    /// ([`crate::equations::surface_contact::SurfaceMesh`]; empty: none; 2D bodies use `contact_surface`),
+    /// particle indices into `positions`.
+    pub contact_mesh: Vec<crate::equations::surface_contact::SurfaceMesh<D>>,
     /// A rigid hub turning about a fixed axis ([`crate::motion`]; `None`: the body moves freely). Only the
     /// total-Lagrangian solver takes hubs.
     pub hub: Option<crate::motion::HubSetup<D>>,

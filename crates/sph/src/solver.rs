@@ -69,7 +69,7 @@ impl<K: Kernel, const D: usize> UpdatedLagrangianSolver<K, D> {
         let radii = setup.radii;
         let n = setup.particles.len();
         let body_sizes: Vec<usize> = bodies.iter().map(|b| b.positions.len()).collect();
-        let core = Core::new(setup, &[], &body_sizes, None, Vec::new())?;
+        let core = Core::new(setup, &[], &[], &body_sizes, None, Vec::new())?;
         let zero_kin = Kinematics {
             correction: Matrix::<D>::identity(),
             velocity_gradient: Matrix::<D>::zeros(),

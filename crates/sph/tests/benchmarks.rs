@@ -91,6 +91,7 @@ fn plate_body(layers: usize) -> (BodySetup<2>, f64) {
         fixed,
         surface: Vec::new(),
         contact_surface: Vec::new(),
+        contact_mesh: Vec::new(),
         hub: None,
     };
     (body, dx)
@@ -289,6 +290,7 @@ fn ring(name: &str, centre: Vector<2>, dx: f64, vx: f64) -> BodySetup<2> {
         fixed: Vec::new(),
         surface: Vec::new(),
         contact_surface: Vec::new(),
+        contact_mesh: Vec::new(),
         hub: None,
     }
 }

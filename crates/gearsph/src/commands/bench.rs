@@ -90,6 +90,7 @@ fn blocks<const D: usize>(per_block: [usize; 3], dx: f64) -> Vec<BodySetup<D>> {
                 fixed: Vec::new(),
                 surface: Vec::new(),
                 contact_surface: Vec::new(),
+                contact_mesh: Vec::new(),
                 hub: None,
             }
         })

@@ -444,6 +444,7 @@ fn gear_body<const D: usize>(
         fixed,
         surface: particles.surface.to_vec(),
         contact_surface: particles.contact_surface,
+        contact_mesh: Vec::new(),
         hub: None,
     }
 }

@@ -8,7 +8,7 @@
 //!   enter the updated-Lagrangian sums;
 //! - [`penalty`]: penalty springs between particles of different bodies ([`crate::equations::penalty`]);
 //! - [`surface`]: surface-to-surface penalty contact with Coulomb friction
-//!   ([`crate::equations::surface_contact`]); total-Lagrangian, 2D;
+//!   ([`crate::equations::surface_contact`]); total-Lagrangian, 2D (polylines) and 3D (triangles);
 //! - [`none`]: no contact; bodies pass through each other.
 //!
 //! Adding a model: a file here with its settings (implementing [`BuildContact`]) and its model (implementing
@@ -21,7 +21,7 @@ pub mod surface;
 
 use crate::equations::kernel_radius::KernelRadiusFilter;
 use crate::equations::pair::KernelRadii;
-use crate::equations::surface_contact::{SurfaceChain, SurfaceContact};
+use crate::equations::surface_contact::{SurfaceChain, SurfaceContact, SurfaceMesh};
 use crate::equations::FieldsView;
 use crate::error::SphError;
 use crate::math::{Matrix, Real, Vector};
@@ -86,6 +86,9 @@ pub struct ContactContext<'a, const D: usize> {
     /// Each body's contact-surface chains as given, particle indices into the body's own particles (empty
     /// where none was given).
     pub surfaces: &'a [Vec<SurfaceChain<D>>],
+    /// Each body's triangulated contact surfaces (3D) as given, particle indices into the body's own particles
+    /// (empty where none was given).
+    pub meshes: &'a [Vec<SurfaceMesh<D>>],
     /// The particle count of each body.
     pub body_sizes: &'a [usize],
     /// The particles' spacings differ (a graded model).

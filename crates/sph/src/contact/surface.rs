@@ -1,9 +1,10 @@
 //! The surface-to-surface penalty contact with Coulomb friction ([`crate::equations::surface_contact`]):
-//! total-Lagrangian (its surface points are carried by the particles' displacements), 2D.
+//! total-Lagrangian (its surface points are carried by the particles' displacements); in 2D on the bodies'
+//! polylines ([`SurfaceChain`]), in 3D on their triangulated surfaces ([`SurfaceMesh`]).
 
 use super::{BuildContact, ContactBody, ContactContext, ContactInput, ContactModel};
 use crate::equations::surface_contact::{
-    SurfaceChain, SurfaceContact, SurfaceContactSettings, SurfaceContactState,
+    SurfaceChain, SurfaceContact, SurfaceContactSettings, SurfaceContactState, SurfaceMesh,
 };
 use crate::error::SphError;
 use crate::math::{Real, Vector};
@@ -29,20 +30,24 @@ impl BuildContact for SurfaceContactSettings {
                     .into(),
             ));
         };
-        if D != 2 {
-            return Err(SphError::InvalidSetup(
-                "surface contact is implemented for 2D models; use the particle-pair penalty contact in 3D"
-                    .into(),
-            ));
-        }
-        let chains = mapped_chains(ctx.surfaces, ctx.body_sizes, ctx.particles, ctx.bodies)?;
         let settings = self.with_bodies(ctx.bodies.iter().map(|b| (b.modulus, b.density)));
-        let surfaces = SurfaceContact::new(
-            &chains,
-            reference.positions,
-            reference.spacing,
-            reference.carriers,
-        );
+        let surfaces = if D == 2 {
+            let chains = mapped_chains(ctx.surfaces, ctx.body_sizes, ctx.particles, ctx.bodies)?;
+            SurfaceContact::new(
+                &chains,
+                reference.positions,
+                reference.spacing,
+                reference.carriers,
+            )
+        } else {
+            let meshes = mapped_meshes(ctx.meshes, ctx.body_sizes, ctx.particles, ctx.bodies)?;
+            SurfaceContact::from_meshes(
+                &meshes,
+                reference.positions,
+                reference.spacing,
+                reference.carriers,
+            )
+        };
         Ok(Box::new(SurfaceContactModel { settings, surfaces }))
     }
 }
@@ -174,6 +179,97 @@ fn mapped_chains<const D: usize>(
                 *k = new_index[first + *k] as usize;
             }
             out.push(c);
+        }
+        mapped.push(out);
+        first += body_sizes[b];
+    }
+    Ok(mapped)
+}
+
+/// The particles of one body's surface vertices, their offsets and normals, checked.
+fn check_vertices<const D: usize>(
+    body: &ContactBody<'_>,
+    size: usize,
+    particles: &[usize],
+    offsets: &[Vector<D>],
+    normals: &[Vector<D>],
+) -> Result<(), SphError> {
+    let n = particles.len();
+    if offsets.len() != n || normals.len() != n {
+        return Err(SphError::InvalidSetup(format!(
+            "body `{}`: each contact-surface vertex needs an offset and a normal ({n} vertices, {} offsets, {} \
+             normals)",
+            body.name,
+            offsets.len(),
+            normals.len()
+        )));
+    }
+    if let Some(k) = normals
+        .iter()
+        .position(|n| !(n.norm() > 0.0 && n.iter().all(|x| x.is_finite())))
+    {
+        return Err(SphError::InvalidSetup(format!(
+            "body `{}`: contact-surface vertex {k} has no outward normal (a part one particle thin?)",
+            body.name
+        )));
+    }
+    if let Some(&k) = particles.iter().find(|&&k| k >= size) {
+        return Err(SphError::InvalidSetup(format!(
+            "body `{}`: contact-surface vertex on particle {k} of {size}",
+            body.name
+        )));
+    }
+    Ok(())
+}
+
+/// The bodies' triangulated contact surfaces (3D) with their particle indices mapped to the solver's order,
+/// checked: every body needs one, each triangle three distinct vertices of its mesh.
+fn mapped_meshes<const D: usize>(
+    meshes: &[Vec<SurfaceMesh<D>>],
+    body_sizes: &[usize],
+    particles: &Particles<D>,
+    bodies: &[ContactBody<'_>],
+) -> Result<Vec<Vec<SurfaceMesh<D>>>, SphError> {
+    let mut new_index = vec![0u32; particles.len()];
+    for (i, &o) in particles.original_index.iter().enumerate() {
+        new_index[o as usize] = i as u32;
+    }
+    let mut first = 0;
+    let mut mapped = Vec::with_capacity(bodies.len());
+    for (b, body) in bodies.iter().enumerate() {
+        let body_meshes = meshes.get(b).map_or(&[][..], |m| &m[..]);
+        if body_meshes.iter().all(|m| m.triangles.is_empty()) {
+            return Err(SphError::InvalidSetup(format!(
+                "body `{}` has no triangulated contact surface (`contact_mesh`); the surface contact in 3D needs \
+                 one on every body",
+                body.name
+            )));
+        }
+        let mut out = Vec::with_capacity(body_meshes.len());
+        for mesh in body_meshes {
+            check_vertices(
+                body,
+                body_sizes[b],
+                &mesh.particles,
+                &mesh.offsets,
+                &mesh.normals,
+            )?;
+            let n = mesh.particles.len();
+            if let Some(t) = mesh
+                .triangles
+                .iter()
+                .find(|t| t.iter().any(|&v| v >= n) || t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
+            {
+                return Err(SphError::InvalidSetup(format!(
+                    "body `{}`: contact-surface triangle {t:?} does not name three distinct vertices of {n}",
+                    body.name
+                )));
+            }
+            let mut m = mesh.clone();
+            for k in m.particles.iter_mut() {
+                *k = new_index[first + *k] as usize;
+            }
+            out.push(m);
         }
         mapped.push(out);
         first += body_sizes[b];

@@ -103,6 +103,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
     ) -> Result<Self, SphError> {
         check_tl_settings(&tl)?;
         let surfaces: Vec<_> = bodies.iter().map(|b| b.contact_surface.clone()).collect();
+        let meshes: Vec<_> = bodies.iter().map(|b| b.contact_mesh.clone()).collect();
         let hub_setups: Vec<_> = bodies.iter().map(|b| b.hub.clone()).collect();
         let body_sizes: Vec<usize> = bodies.iter().map(|b| b.positions.len()).collect();
         let mut setup = set_up::<K, D>(settings, &bodies)?;
@@ -162,7 +163,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
             carriers: &carriers,
         };
         let graded = setup.graded;
-        let core = Core::new(setup, &surfaces, &body_sizes, Some(geometry), hubs)?;
+        let core = Core::new(setup, &surfaces, &meshes, &body_sizes, Some(geometry), hubs)?;
         let n = core.particles.len();
         let formulation = TotalLagrangian {
             tl,

@@ -23,6 +23,7 @@ pub fn steel_body<const D: usize>(
         fixed: Vec::new(),
         surface: Vec::new(),
         contact_surface: Vec::new(),
+        contact_mesh: Vec::new(),
         hub: None,
     }
 }

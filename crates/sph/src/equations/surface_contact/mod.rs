@@ -48,12 +48,17 @@
 //! segment-to-segment (mortar) methods (Puso & Laursen 2004), which pass the patch test.
 
 mod diagnostics;
+mod facet_image;
+mod facet_pass;
+mod facet_projection;
+mod mesh;
 mod pass;
 mod projection;
 mod settings;
 mod state;
 
 use crate::math::{Matrix, Real, Vector};
+pub use mesh::SurfaceMesh;
 use rayon::prelude::*;
 pub use settings::SurfaceContactSettings;
 pub use state::SurfaceContactState;
@@ -94,11 +99,14 @@ pub struct SurfaceContact<const D: usize> {
     body: Vec<u16>,
     offset0: Vec<Vector<D>>,
     normal0: Vec<Vector<D>>,
+    /// The chains' neighbours of each vertex (2D; empty in 3D).
     prev: Vec<u32>,
     next: Vec<u32>,
+    /// The triangles of the surfaces (3D; empty in 2D).
+    facets: mesh::Facets,
     /// Tributary length of each vertex, reference configuration, m (m^2 in 3D).
     area: Vec<Real>,
-    /// Longest segment, reference configuration, m.
+    /// Longest segment (triangle edge in 3D), reference configuration, m.
     longest: Real,
     /// Particle spacing dx at each vertex (its particle's), m: sets the penalty `s M / dx`.
     spacing: Vec<Real>,
@@ -166,6 +174,36 @@ impl<const D: usize> SurfaceContact<D> {
                 }
             }
         }
+        s.set_up_vertices(reference, spacing, carriers);
+        let n = s.particle.len();
+        s.area = (0..n)
+            .map(|v| {
+                let half = |u: u32| {
+                    if u == NONE {
+                        0.0
+                    } else {
+                        0.5 * (s.position[u as usize] - s.position[v]).norm()
+                    }
+                };
+                half(s.prev[v]) + half(s.next[v])
+            })
+            .collect();
+        s.longest = (0..n)
+            .filter(|&v| s.next[v] != NONE)
+            .map(|v| (s.position[s.next[v] as usize] - s.position[v]).norm())
+            .fold(0.0, Real::max);
+        s
+    }
+
+    /// Sets the vertices' reference and current geometry, spacings, carriers and zero state from the vertices'
+    /// particles, offsets and normals pushed so far.
+    fn set_up_vertices(
+        &mut self,
+        reference: &[Vector<D>],
+        spacing: &[Real],
+        carriers: impl Fn(usize, &Vector<D>) -> Vec<(u32, Real)>,
+    ) {
+        let s = self;
         let n = s.particle.len();
         s.position = (0..n)
             .map(|v| reference[s.particle[v] as usize] + s.offset0[v])
@@ -184,23 +222,6 @@ impl<const D: usize> SurfaceContact<D> {
         s.force = vec![Vector::<D>::zeros(); n];
         s.penetration = vec![0.0; n];
         s.passed_through = vec![0.0; n];
-        s.area = (0..n)
-            .map(|v| {
-                let half = |u: u32| {
-                    if u == NONE {
-                        0.0
-                    } else {
-                        0.5 * (s.position[u as usize] - s.position[v]).norm()
-                    }
-                };
-                half(s.prev[v]) + half(s.next[v])
-            })
-            .collect();
-        s.longest = (0..n)
-            .filter(|&v| s.next[v] != NONE)
-            .map(|v| (s.position[s.next[v] as usize] - s.position[v]).norm())
-            .fold(0.0, Real::max);
-        s
     }
 
     /// Number of surface vertices.
@@ -302,5 +323,7 @@ pub fn segment_normal<const D: usize>(a: &Vector<D>, b: &Vector<D>) -> Vector<D>
     right_normal(&(b - a)).normalize()
 }
 
+#[cfg(test)]
+mod facet_tests;
 #[cfg(test)]
 mod tests;

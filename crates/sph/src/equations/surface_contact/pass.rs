@@ -9,18 +9,30 @@ use rayon::prelude::*;
 
 /// What one slave vertex's pass finds: its contribution, its new friction force, its penetration (0 out of
 /// contact), and the depth by which it lies beyond the contact's reach inside a facing segment (it passed through).
-struct PassResult<const D: usize> {
-    contribution: Option<Contribution<D>>,
-    friction: Vector<D>,
-    penetration: Real,
-    passed_through: Real,
+pub(super) struct PassResult<const D: usize> {
+    pub(super) contribution: Option<Contribution<D>>,
+    pub(super) friction: Vector<D>,
+    pub(super) penetration: Real,
+    pub(super) passed_through: Real,
 }
 
 /// What one slave vertex's pass does: its force (weight 1/2 included) and the opposite forces on master vertices.
-struct Contribution<const D: usize> {
-    slave: u32,
-    force: Vector<D>,
-    reactions: Vec<(u32, Vector<D>)>,
+pub(super) struct Contribution<const D: usize> {
+    pub(super) slave: u32,
+    pub(super) force: Vector<D>,
+    pub(super) reactions: Vec<(u32, Vector<D>)>,
+}
+
+impl<const D: usize> PassResult<D> {
+    /// No contact.
+    pub(super) fn none() -> Self {
+        PassResult {
+            contribution: None,
+            friction: Vector::<D>::zeros(),
+            penetration: 0.0,
+            passed_through: 0.0,
+        }
+    }
 }
 
 impl<const D: usize> SurfaceContact<D> {
@@ -40,12 +52,7 @@ impl<const D: usize> SurfaceContact<D> {
             settings.dashpot(self.spacing[v]),
             settings.friction,
         );
-        let none = PassResult {
-            contribution: None,
-            friction: Vector::<D>::zeros(),
-            penetration: 0.0,
-            passed_through: 0.0,
-        };
+        let none = PassResult::none();
         let y = self.position[v];
         let Some(at) = self.closest(grid, &y, self.body[v], radius) else {
             return none;
@@ -81,19 +88,7 @@ impl<const D: usize> SurfaceContact<D> {
             self.velocity[v] - ((1.0 - at.eta) * self.velocity[a] + at.eta * self.velocity[b]);
         let area = self.area[v];
         let f_n = (eps * area * (-gap) - dashpot * area * w_rel.dot(&n)).max(0.0);
-        let mut tangential = Vector::<D>::zeros();
-        if mu > 0.0 && f_n > 0.0 {
-            let t_old = self.friction[v] - n * self.friction[v].dot(&n);
-            let w_t = w_rel - n * w_rel.dot(&n);
-            let trial = t_old - w_t * (eps * area * dt);
-            let limit = mu * f_n;
-            let size = trial.norm();
-            tangential = if size > limit {
-                trial * (limit / size)
-            } else {
-                trial
-            };
-        }
+        let tangential = self.friction_force(v, &n, &w_rel, f_n, eps * area * dt, mu);
         let force = (n * f_n + tangential) * 0.5;
         // The tributary piece's ends, projected on the master surface.
         let end = |u: u32| {
@@ -122,6 +117,34 @@ impl<const D: usize> SurfaceContact<D> {
         }
     }
 
+    /// The elastic-slip Coulomb friction of slave vertex `v` with normal `n`, slip velocity `w_rel`, normal force
+    /// `f_n`, tangential stiffness times step `k_dt` (`eps A_v dt`) and coefficient `mu`: its old tangential force
+    /// (turned into the tangent plane) less `k_dt w_t`, capped at `mu f_n`.
+    pub(super) fn friction_force(
+        &self,
+        v: usize,
+        n: &Vector<D>,
+        w_rel: &Vector<D>,
+        f_n: Real,
+        k_dt: Real,
+        mu: Real,
+    ) -> Vector<D> {
+        let mut tangential = Vector::<D>::zeros();
+        if mu > 0.0 && f_n > 0.0 {
+            let t_old = self.friction[v] - n * self.friction[v].dot(n);
+            let w_t = w_rel - n * w_rel.dot(n);
+            let trial = t_old - w_t * k_dt;
+            let limit = mu * f_n;
+            let size = trial.norm();
+            tangential = if size > limit {
+                trial * (limit / size)
+            } else {
+                trial
+            };
+        }
+        tangential
+    }
+
     /// Contact accelerations: adds each vertex's contact force divided by its particle's mass to `out` (which the
     /// caller zeroes). `dt` is the step over which the friction's slip is measured (0: no slip, as at set-up).
     pub fn add_accelerations(
@@ -135,12 +158,15 @@ impl<const D: usize> SurfaceContact<D> {
         if n == 0 {
             return;
         }
-        // Far enough to find the segment of a vertex that passed through it (up to 2.5 segments deep).
+        // Far enough to find the segment (triangle) of a vertex that passed through it (up to 2.5 segments deep).
         let radius = 3.0 * self.longest;
         let grid = CellGrid::new(&self.position, radius);
         let results: Vec<_> = (0..n)
             .into_par_iter()
-            .map(|v| self.pass(v, &grid, radius, settings, dt))
+            .map(|v| match self.facets.is_empty() {
+                true => self.pass(v, &grid, radius, settings, dt),
+                false => self.facet_pass(v, &grid, radius, settings, dt),
+            })
             .collect();
         for f in self.force.iter_mut() {
             *f = Vector::<D>::zeros();
