@@ -1,7 +1,7 @@
 //! Shared set-ups of the validation tests.
 #![allow(dead_code)]
 
-use sph::equations::surface_contact::SurfaceChain;
+use sph::equations::surface_contact::{SurfaceChain, SurfaceMesh};
 use sph::{BodySetup, ElasticMaterial, Vector};
 
 /// A steel body of `positions`, each particle of volume `volume` moving at `velocity`, nothing held.
@@ -224,6 +224,68 @@ pub fn block3(
         dx * dx * dx,
         Vector::<3>::new(velocity[0], velocity[1], velocity[2]),
     )
+}
+
+/// [`block3`] with its contact surface: a closed triangulated surface through the boundary particles, each
+/// vertex on the box's exact face dx/2 outside its particle (edge particles on the edges, corner particles on the
+/// corners), each face triangulated as the grid of its particles (every square split along a diagonal).
+pub fn block3_with_surface(
+    name: &str,
+    origin: [f64; 3],
+    n: [usize; 3],
+    dx: f64,
+    velocity: [f64; 3],
+) -> BodySetup<3> {
+    let mut b = block3(name, origin, n, dx, velocity);
+    let index = |c: [usize; 3]| (c[2] * n[1] + c[1]) * n[0] + c[0];
+    let mut vertex = vec![usize::MAX; b.positions.len()];
+    let mut mesh = SurfaceMesh {
+        particles: Vec::new(),
+        offsets: Vec::new(),
+        normals: Vec::new(),
+        triangles: Vec::new(),
+    };
+    let mut vertex_of = |c: [usize; 3], mesh: &mut SurfaceMesh<3>| {
+        let p = index(c);
+        if vertex[p] == usize::MAX {
+            let mut out = Vector::<3>::zeros();
+            for d in 0..3 {
+                if c[d] == 0 {
+                    out[d] -= 1.0;
+                }
+                if c[d] + 1 == n[d] {
+                    out[d] += 1.0;
+                }
+            }
+            vertex[p] = mesh.particles.len();
+            mesh.particles.push(p);
+            mesh.offsets.push(out * (0.5 * dx));
+            mesh.normals.push(out.normalize());
+        }
+        vertex[p]
+    };
+    for axis in 0..3 {
+        let (u, w) = ((axis + 1) % 3, (axis + 2) % 3);
+        for side in [0, n[axis] - 1] {
+            for j in 0..n[w] - 1 {
+                for i in 0..n[u] - 1 {
+                    let corner = |di: usize, dj: usize| {
+                        let mut c = [0; 3];
+                        c[axis] = side;
+                        c[u] = i + di;
+                        c[w] = j + dj;
+                        c
+                    };
+                    let q = [corner(0, 0), corner(1, 0), corner(1, 1), corner(0, 1)]
+                        .map(|c| vertex_of(c, &mut mesh));
+                    mesh.triangles.push([q[0], q[1], q[2]]);
+                    mesh.triangles.push([q[0], q[2], q[3]]);
+                }
+            }
+        }
+    }
+    b.contact_mesh = vec![mesh];
+    b
 }
 
 /// Runs `f` on a pool of exactly `threads` worker threads.

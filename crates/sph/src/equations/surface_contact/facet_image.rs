@@ -126,6 +126,16 @@ impl<const D: usize> SurfaceContact<D> {
         });
         let mut weights: Vec<(u32, Real)> = Vec::new();
         for f in candidates {
+            // Too far from the cell to meet its image.
+            let corners = self.corners(f);
+            let centre = (corners[0] + corners[1] + corners[2]) / 3.0;
+            let size = corners
+                .iter()
+                .map(|c| (c - centre).norm())
+                .fold(0.0, Real::max);
+            if (centre - y).norm() > reach + size + depth {
+                continue;
+            }
             if let Some(w) = self.image_on_facet(f, &cell, &n_at) {
                 let fids = self.facets.vertices(f);
                 weights.extend((0..3).map(|k| (fids[k] as u32, w[k])));

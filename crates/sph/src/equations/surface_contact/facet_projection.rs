@@ -116,7 +116,8 @@ impl<const D: usize> SurfaceContact<D> {
     }
 
     /// The closest triangle of another body than `body` to `y`, among the triangles of the vertices `grid` finds
-    /// within `radius` (each visited through its lowest vertex; ties to the lower triangle).
+    /// within `radius` (each visited through its lowest vertex; ties to the lower triangle). Only triangles with
+    /// a vertex within the nearest vertex's distance plus the longest edge can hold the closest point.
     pub(super) fn closest_facet(
         &self,
         grid: &CellGrid<D>,
@@ -124,11 +125,15 @@ impl<const D: usize> SurfaceContact<D> {
         body: u16,
         radius: Real,
     ) -> Option<FacetPoint> {
-        let mut best: Option<FacetPoint> = None;
+        let mut near: Vec<(usize, Real)> = Vec::new();
         grid.for_each_within(&self.position, *y, radius, |u| {
-            if self.body[u] == body {
-                return;
+            if self.body[u] != body {
+                near.push((u, (self.position[u] - y).norm()));
             }
+        });
+        let reach = near.iter().map(|n| n.1).fold(Real::INFINITY, Real::min) + self.longest;
+        let mut best: Option<FacetPoint> = None;
+        for &(u, _) in near.iter().filter(|n| n.1 <= reach) {
             for &f in self.facets.of_vertex(u) {
                 if self.facets.owner(f) as usize != u {
                     continue;
@@ -145,7 +150,7 @@ impl<const D: usize> SurfaceContact<D> {
                     best = Some(p);
                 }
             }
-        });
+        }
         best
     }
 }

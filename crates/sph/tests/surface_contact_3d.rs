@@ -1,0 +1,111 @@
+//! The surface-to-surface contact in 3D (total-Lagrangian, triangulated surfaces): the contact patch test with
+//! unlike spacings.
+
+mod common;
+
+use common::block3_with_surface;
+use sph::equations::surface_contact::SurfaceContactSettings;
+use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
+use sph::Contact;
+use sph::{CubicSpline, ElasticMaterial, SolverSettings, StressState};
+
+type Tl3 = TotalLagrangianSolver<CubicSpline, 3>;
+
+const DX: f64 = 0.2e-3;
+
+/// The paper's settings at `dx` with the surface contact of `damping` and `friction`.
+fn surface_settings(dx: f64, damping: f64, friction: f64) -> SolverSettings {
+    SolverSettings {
+        contact: Contact::new(SurfaceContactSettings {
+            damping,
+            friction,
+            ..SurfaceContactSettings::default()
+        }),
+        stress_state: StressState::ThreeD,
+        ..SolverSettings::paper(dx)
+    }
+}
+
+/// Two boxes `n` spacings DX square, meeting on z = 0 at `v` each (the lower one moving up): the lower one of
+/// spacing DX and `layers` layers, the upper one of spacing `ratio` DX and as many layers as fill the same depth.
+fn boxes(n: usize, layers: usize, ratio: f64, v: f64, settings: SolverSettings) -> Tl3 {
+    let (width, depth) = (n as f64 * DX, layers as f64 * DX);
+    let lower = block3_with_surface(
+        "lower",
+        [-0.5 * width, -0.5 * width, -depth],
+        [n, n, layers],
+        DX,
+        [0.0, 0.0, v],
+    );
+    let d2 = ratio * DX;
+    let (n2, layers2) = ((width / d2).round() as usize, (depth / d2).round() as usize);
+    let w2 = n2 as f64 * d2;
+    let upper = block3_with_surface(
+        "upper",
+        [-0.5 * w2, -0.5 * w2, 0.0],
+        [n2, n2, layers2],
+        d2,
+        [0.0, 0.0, -v],
+    );
+    Tl3::new(settings, vec![lower, upper], TlSettings::default()).unwrap()
+}
+
+/// The contact patch test in 3D: boxes 40 dx square and 10 dx deep with spacings dx and 0.7 dx, impact at 1 m/s
+/// (0.5 m/s each). From 6 to 12 dx/c after the impact (the contact's start-up transient has decayed; the release
+/// waves from the free sides, 16 dx away, and from the far faces, 20 dx there and back, have not reached the middle
+/// yet) the normal contact pressure at every surface vertex of either body within 4 dx of the middle of the
+/// interface is within 2% of their mean (no checkerboard), and the mean is rho c_p v_rel / 2 within 3%.
+#[test]
+fn contact_patch_test_3d_unlike_spacings_uniform_pressure_at_rho_c_v_over_2() {
+    let v_rel: f64 = 1.0;
+    let (n, layers) = (40, 10);
+    let mut solver = boxes(n, layers, 0.7, 0.5 * v_rel, surface_settings(DX, 1.0, 0.0));
+    let m = ElasticMaterial::STEEL;
+    let c = m.p_wave_speed(StressState::ThreeD);
+    let expected = m.density * c * v_rel / 2.0;
+    let t_dx = DX / c;
+    let (from, to) = (6.0 * t_dx, 12.0 * t_dx);
+    let mut worst_spread: f64 = 0.0;
+    let mut worst_mean: f64 = 0.0;
+    let mut samples = 0;
+    while solver.time() < to {
+        solver.step().unwrap();
+        let surfaces = solver.contact_surfaces().expect("surface contact");
+        let pressures = surfaces.pressures();
+        let middle: Vec<f64> = surfaces
+            .positions()
+            .iter()
+            .zip(&pressures)
+            .filter(|(y, _)| {
+                y[0].abs() < 4.0 * DX && y[1].abs() < 4.0 * DX && y[2].abs() < 0.5 * DX
+            })
+            .map(|(_, p)| *p)
+            .collect();
+        let mean = middle.iter().sum::<f64>() / middle.len() as f64;
+        let spread = middle
+            .iter()
+            .map(|p| (p / mean - 1.0).abs())
+            .fold(0.0, f64::max);
+        if solver.time() < from {
+            continue;
+        }
+        worst_spread = worst_spread.max(spread);
+        worst_mean = worst_mean.max((mean / expected - 1.0).abs());
+        samples += 1;
+        assert!(
+            middle.len() > 150,
+            "{} vertices in the middle",
+            middle.len()
+        );
+    }
+    println!(
+        "3D patch test (dx and 0.7 dx), 6-12 dx/c over {samples} steps: largest deviation from the mean over the \
+         middle of the interface {:.3}%, mean pressure within {:.3}% of rho c v / 2 = {:.3} MPa",
+        100.0 * worst_spread,
+        100.0 * worst_mean,
+        expected * 1e-6
+    );
+    assert!(samples > 10, "{samples}");
+    assert!(worst_spread < 0.02, "{worst_spread}");
+    assert!(worst_mean < 0.03, "{worst_mean}");
+}
