@@ -288,6 +288,84 @@ pub fn block3_with_surface(
     b
 }
 
+/// A spherical cap of steel over the plane z = 0, its lowest point at the origin: the shell of the sphere of
+/// radius `radius` about (0, 0, radius) between `radius - layers dx` and `radius`, inside the cylinder of radius
+/// `half_width` about the z axis, moving at `v` along -z. Shell k at r_k = radius - (k + 1/2) dx holds rings
+/// dx apart along the meridian, each of round(2 pi rho / dx) particles (rho its distance from the axis; one at the
+/// pole), so the outermost shell lies dx/2 inside the exact sphere. Its contact surface is the sphere: one vertex
+/// beside each particle of the outer shell, the rings joined into triangles; the surface flags mark the outer and
+/// inner shells and the outermost ring of each.
+pub fn spherical_cap(radius: f64, dx: f64, v: f64, half_width: f64, layers: usize) -> BodySetup<3> {
+    let centre = Vector::<3>::new(0.0, 0.0, radius);
+    let (mut positions, mut surface) = (Vec::new(), Vec::new());
+    let mut rings: Vec<Vec<usize>> = Vec::new();
+    for k in 0..layers {
+        let r = radius - (k as f64 + 0.5) * dx;
+        let last = ((half_width / r).min(1.0).asin() * r / dx) as usize;
+        for i in 0..=last {
+            let theta = i as f64 * dx / r;
+            let count = ((std::f64::consts::TAU * r * theta.sin() / dx).round() as usize).max(1);
+            let mut ring = Vec::with_capacity(count);
+            for j in 0..count {
+                let phi = std::f64::consts::TAU * (j as f64 + 0.5 * (i % 2) as f64) / count as f64;
+                let u = Vector::<3>::new(
+                    theta.sin() * phi.cos(),
+                    theta.sin() * phi.sin(),
+                    -theta.cos(),
+                );
+                ring.push(positions.len());
+                positions.push(centre + u * r);
+                surface.push(k == 0 || k + 1 == layers || i == last);
+            }
+            if k == 0 {
+                rings.push(ring);
+            }
+        }
+    }
+    let mut mesh = SurfaceMesh {
+        particles: Vec::new(),
+        offsets: Vec::new(),
+        normals: Vec::new(),
+        triangles: Vec::new(),
+    };
+    for ring in &rings {
+        for &p in ring {
+            let u = (positions[p] - centre).normalize();
+            mesh.particles.push(p);
+            mesh.offsets.push(u * (0.5 * dx));
+            mesh.normals.push(u);
+        }
+    }
+    // Consecutive rings joined by advancing along whichever ring's next vertex comes first in angle.
+    for (i, w) in rings.windows(2).enumerate() {
+        let (a, b) = (&w[0], &w[1]);
+        let (ma, mb) = (a.len(), b.len());
+        let angle =
+            |j: usize, m: usize, ring: usize| (j as f64 + 0.5 * (ring % 2) as f64) / m as f64;
+        // The pole (one vertex) only fans out.
+        let (mut ia, mut ib) = (if ma > 1 { 0 } else { 1 }, 0);
+        while ia < ma || ib < mb {
+            if ia < ma && (ib == mb || angle(ia + 1, ma, i) < angle(ib + 1, mb, i + 1)) {
+                mesh.triangles.push([a[ia], a[(ia + 1) % ma], b[ib % mb]]);
+                ia += 1;
+            } else {
+                mesh.triangles.push([a[ia % ma], b[ib], b[(ib + 1) % mb]]);
+                ib += 1;
+            }
+        }
+    }
+    // The mesh's vertices are the outer shell's particles in order: triangle indices are particle indices.
+    let mut b = steel_body(
+        "cap",
+        positions,
+        dx * dx * dx,
+        Vector::<3>::new(0.0, 0.0, -v),
+    );
+    b.surface = surface;
+    b.contact_mesh = vec![mesh];
+    b
+}
+
 /// Runs `f` on a pool of exactly `threads` worker threads.
 pub fn with_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
     rayon::ThreadPoolBuilder::new()

@@ -74,4 +74,14 @@ impl<const D: usize> SurfaceContact<D> {
     pub fn max_pressure(&self) -> Real {
         self.pressures().into_iter().fold(0.0, Real::max)
     }
+
+    /// Tributary length (2D, m) or area (3D, m^2) of each vertex, reference configuration.
+    pub fn areas(&self) -> &[Real] {
+        &self.area
+    }
+
+    /// Penetration of each vertex as slave in the last evaluation (0 out of contact), m.
+    pub fn penetrations(&self) -> &[Real] {
+        &self.penetration
+    }
 }

@@ -1,5 +1,5 @@
-//! Surface-to-surface penalty contact between bodies (2D): contact at the bodies' surfaces, not at the particle
-//! lattice.
+//! Surface-to-surface penalty contact between bodies (2D and 3D): contact at the bodies' surfaces, not at the
+//! particle lattice. The 2D law is described first; the 3D one (triangles) after it, under **3D**.
 //!
 //! **Surfaces.** Each body's contact surface is a set of polylines ([`SurfaceChain`]) through surface points
 //! attached to surface particles: vertex `v` of particle `p` lies at `y_v = x_p + F_p d_v`, with `d_v` the
@@ -43,9 +43,28 @@
 //! `m = rho dx^2`: `omega = sqrt(2) c_p / dx`, below the bulk lattice's `2 c_p / dx`. Both `eps` and the time
 //! step scale as 1/dx and dx: the contact is refined with the particles.
 //!
+//! **3D.** A body's surface is a set of triangles ([`SurfaceMesh`]) through vertices carried exactly as in 2D.
+//! Each vertex of one body is projected on the nearest triangle of another (closest point on the triangle,
+//! barycentric weights `w`), the gap `g = (y_v - c) . n` along the triangle's own outward normal (the distance to
+//! its plane when the foot lies inside it); no contact beyond an open edge of the master surface. The law is the
+//! 2D one with `A_v` the vertex's tributary area, a third of each adjacent triangle's area, and the friction's
+//! slip the relative velocity's part in the tangent plane. The reaction is spread over the image of the vertex's
+//! tributary cell (its third of each triangle: the quadrilateral vertex - edge midpoint - centroid - edge
+//! midpoint) on the master surface: each quadrilateral is projected along every facing master triangle's normal
+//! onto its plane, clipped to the triangle, and the triangle's linear shape functions are integrated exactly over
+//! the clipped piece. Between flat faces the cells tile the master exactly, so a uniform pressure loads both faces
+//! uniformly (the patch test, exactly); the barycentric point load `-w f` on the master's three vertices (the exact
+//! gradient of the energy inside a triangle) does not: 21% deviation from the mean pressure on boxes of spacings dx
+//! and 0.7 dx, against 0.04% with the spread. A vertex found straight inside a triangle deeper than half its size
+//! `sqrt(2 A_T)` is reported as passed through. The stable step is the 2D expression with the tributary area: for
+//! `s = 1`, `A = dx^2` and one carrier of mass `rho dx^3`, again `omega = sqrt(2) c_p / dx`, as in 2D below the
+//! lattice's `2 c_p / dx`. As in 2D the spread differs from the exact gradient by forces that sum to zero, so
+//! linear momentum is exact and energy and angular momentum are kept up to their small moment.
+//!
 //! References: node-to-segment penalty contact with two passes (Wriggers, "Computational Contact Mechanics",
 //! 2006, ch. 8; Hallquist et al., LS-DYNA's penalty contact); the reaction spread over the tributary image as in
-//! segment-to-segment (mortar) methods (Puso & Laursen 2004), which pass the patch test.
+//! segment-to-segment (mortar) methods (Puso & Laursen 2004), which pass the patch test; in 3D the mortar
+//! integrals by clipping the projected cells against the master triangles (Puso & Laursen 2004, sec. 3).
 
 mod diagnostics;
 mod facet_image;
