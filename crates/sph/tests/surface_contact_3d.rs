@@ -1,13 +1,14 @@
 //! The surface-to-surface contact in 3D (total-Lagrangian, triangulated surfaces): the contact patch test with
-//! unlike spacings.
+//! unlike spacings; Coulomb friction in an oblique impact.
 
 mod common;
 
 use common::block3_with_surface;
+use sph::diagnostics::body_stats;
 use sph::equations::surface_contact::SurfaceContactSettings;
 use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
 use sph::Contact;
-use sph::{CubicSpline, ElasticMaterial, SolverSettings, StressState};
+use sph::{CubicSpline, ElasticMaterial, SolverSettings, StressState, Vector};
 
 type Tl3 = TotalLagrangianSolver<CubicSpline, 3>;
 
@@ -108,4 +109,53 @@ fn contact_patch_test_3d_unlike_spacings_uniform_pressure_at_rho_c_v_over_2() {
     assert!(samples > 10, "{samples}");
     assert!(worst_spread < 0.02, "{worst_spread}");
     assert!(worst_mean < 0.03, "{worst_mean}");
+}
+
+/// Coulomb friction in 3D against rigid-body impact theory: a box strikes a plate obliquely (normal 1 m/s,
+/// tangential (3, 2) m/s), sliding throughout, so the tangential impulse is mu times the normal one: the box's
+/// change of tangential velocity is mu times its change of normal velocity within 5%, and opposite to the initial
+/// tangential velocity within 1 degree.
+#[test]
+fn friction_impulse_is_mu_times_the_normal_impulse_while_sliding_3d() {
+    let mu = 0.3;
+    let mut settings = surface_settings(DX, 0.0, mu);
+    settings.viscosity = None;
+    let plate = block3_with_surface("plate", [-3e-3, -3e-3, -1.2e-3], [30, 30, 6], DX, [0.0; 3]);
+    let striker = block3_with_surface(
+        "striker",
+        [-1.2e-3, -1.2e-3, 0.0],
+        [12, 12, 6],
+        DX,
+        [3.0, 2.0, -1.0],
+    );
+    let mut solver = Tl3::new(settings, vec![plate, striker], TlSettings::default()).unwrap();
+    let v0 = body_stats(&solver)[1].com_velocity();
+    let mut touched = false;
+    while solver.time() < 3.0e-6 {
+        solver.step().unwrap();
+        touched |= solver.contact_energy() > 0.0;
+        if touched && solver.contact_energy() == 0.0 && solver.time() > 0.5e-6 {
+            break;
+        }
+    }
+    let v1 = body_stats(&solver)[1].com_velocity();
+    let dv = v1 - v0;
+    let (dvt, dvn) = (Vector::<2>::new(dv[0], dv[1]), dv[2]);
+    let ratio = dvt.norm() / dvn;
+    let initial = Vector::<2>::new(v0[0], v0[1]);
+    let angle = (-dvt.dot(&initial) / (dvt.norm() * initial.norm()))
+        .clamp(-1.0, 1.0)
+        .acos()
+        .to_degrees();
+    println!(
+        "oblique impact in 3D: dv_n = {dvn:.4} m/s, |dv_t| = {:.4} m/s, ratio {ratio:.4} (mu = {mu}), dv_t {angle:.3} \
+         degrees from against the slip, still sliding at ({:.3}, {:.3}) m/s, at {:.3} us",
+        dvt.norm(),
+        v1[0],
+        v1[1],
+        solver.time() * 1e6
+    );
+    assert!(touched && dvn > 0.5, "{dvn}");
+    assert!((ratio / mu - 1.0).abs() < 0.05, "{ratio}");
+    assert!(angle < 1.0, "{angle}");
 }
