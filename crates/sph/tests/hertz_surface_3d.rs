@@ -158,8 +158,8 @@ fn point_contact_pressure_and_radius_match_hertz_with_the_surface_contact_3d() {
 }
 
 /// The larger run: bodies about 1.3 times wider and deeper (cap 22 dx wide and 18 deep, box 48 x 48 x 18), the
-/// same sphere, speed and spacing, to 0.8 us (a up to 6.5 dx). Measured: p_max / p0 0.95-0.96 (largest deviation
-/// 5.2%), contact radius from the area 10.9% above a.
+/// same sphere, speed and spacing, to 0.8 us (a up to 6.5 dx). Measured (67 s): p_max / p0 0.95-0.96 (largest
+/// deviation 5.2%), contact radius from the second moment 6.7% and from the area 10.9% above a.
 #[test]
 #[ignore]
 fn point_contact_against_hertz_larger_bodies() {

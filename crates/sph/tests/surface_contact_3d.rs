@@ -1,11 +1,12 @@
 //! The surface-to-surface contact in 3D (total-Lagrangian, triangulated surfaces): the contact patch test with
-//! unlike spacings; Coulomb friction in an oblique impact.
+//! unlike spacings; Coulomb friction in an oblique impact; checkpoints.
 
 mod common;
 
 use common::block3_with_surface;
 use sph::diagnostics::body_stats;
 use sph::equations::surface_contact::SurfaceContactSettings;
+use sph::total_lagrangian::checkpoint::TlCheckpoint;
 use sph::total_lagrangian::{TlSettings, TotalLagrangianSolver};
 use sph::Contact;
 use sph::{CubicSpline, ElasticMaterial, SolverSettings, StressState, Vector};
@@ -158,4 +159,53 @@ fn friction_impulse_is_mu_times_the_normal_impulse_while_sliding_3d() {
     assert!(touched && dvn > 0.5, "{dvn}");
     assert!((ratio / mu - 1.0).abs() < 0.05, "{ratio}");
     assert!(angle < 1.0, "{angle}");
+}
+
+/// A 3D run with the surface contact and friction restored from a checkpoint continues bit for bit (the contact's
+/// friction forces are in the checkpoint).
+#[test]
+fn restored_3d_surface_contact_continues_bit_for_bit() {
+    let solver = || {
+        let plate =
+            block3_with_surface("plate", [-1e-3, -1e-3, -0.8e-3], [10, 10, 4], DX, [0.0; 3]);
+        let striker = block3_with_surface(
+            "striker",
+            [-0.6e-3, -0.6e-3, 0.0],
+            [6, 6, 4],
+            DX,
+            [1.0, 0.5, -1.0],
+        );
+        Tl3::new(
+            surface_settings(DX, 1.0, 0.3),
+            vec![plate, striker],
+            TlSettings::default(),
+        )
+        .unwrap()
+    };
+    let bits = |s: &Tl3| -> Vec<u64> {
+        let p = s.particles();
+        p.position
+            .iter()
+            .chain(&p.velocity)
+            .flat_map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
+            .chain([s.time().to_bits()])
+            .collect()
+    };
+    let mut a = solver();
+    for _ in 0..30 {
+        a.step().unwrap();
+    }
+    let surfaces = a.contact_surfaces().expect("surface contact");
+    assert!(surfaces.penetrations().iter().any(|&g| g > 0.0));
+    let bytes = a.checkpoint().to_bytes();
+    for _ in 0..30 {
+        a.step().unwrap();
+    }
+    let mut b = solver();
+    b.restore(TlCheckpoint::from_bytes(&bytes).unwrap())
+        .unwrap();
+    for _ in 0..30 {
+        b.step().unwrap();
+    }
+    assert_eq!(bits(&a), bits(&b));
 }
