@@ -209,3 +209,25 @@ fn restored_3d_surface_contact_continues_bit_for_bit() {
     }
     assert_eq!(bits(&a), bits(&b));
 }
+
+/// A 3D body without a triangulated contact surface is refused at set-up, naming it.
+#[test]
+fn a_3d_body_without_a_contact_mesh_is_refused() {
+    let plate = block3_with_surface("plate", [-1e-3, -1e-3, -0.8e-3], [10, 10, 4], DX, [0.0; 3]);
+    let mut bare = block3_with_surface("bare", [-0.6e-3, -0.6e-3, 0.0], [6, 6, 4], DX, [0.0; 3]);
+    bare.contact_mesh.clear();
+    match Tl3::new(
+        surface_settings(DX, 1.0, 0.0),
+        vec![plate, bare],
+        TlSettings::default(),
+    ) {
+        Err(sph::SphError::InvalidSetup(message)) => {
+            assert!(
+                message.contains("`bare`") && message.contains("contact_mesh"),
+                "{message}"
+            )
+        }
+        Err(e) => panic!("another error: {e}"),
+        Ok(_) => panic!("a body without a contact surface was accepted"),
+    }
+}

@@ -32,6 +32,13 @@ impl BuildContact for SurfaceContactSettings {
         };
         let settings = self.with_bodies(ctx.bodies.iter().map(|b| (b.modulus, b.density)));
         let surfaces = if D == 2 {
+            if let Some(b) = ctx.meshes.iter().position(|m| !m.is_empty()) {
+                return Err(SphError::InvalidSetup(format!(
+                    "body `{}`: triangulated contact surfaces (`contact_mesh`) are for 3D models; a 2D body's \
+                     contact surface is its `contact_surface` chains",
+                    ctx.bodies[b].name
+                )));
+            }
             let chains = mapped_chains(ctx.surfaces, ctx.body_sizes, ctx.particles, ctx.bodies)?;
             SurfaceContact::new(
                 &chains,
