@@ -231,3 +231,53 @@ fn a_3d_body_without_a_contact_mesh_is_refused() {
         Ok(_) => panic!("a body without a contact surface was accepted"),
     }
 }
+
+/// Kinetic + strain (St Venant-Kirchhoff) + hourglass + contact energy of a run, J.
+fn total_energy(s: &Tl3) -> f64 {
+    let kinetic: f64 = body_stats(s).iter().map(|b| b.kinetic_energy).sum();
+    kinetic
+        + s.strain_energy().iter().sum::<f64>()
+        + s.hourglass_energy().iter().sum::<f64>()
+        + s.contact_energy()
+}
+
+/// With viscosity, contact damping and friction off the contact is conservative in 3D: two boxes of spacings dx
+/// and 0.8 dx (12 x 12 x 6 and 15 x 15 x 8 spacings, equally wide) meeting face to face at 2 x 2 m/s, from first
+/// touch to after they separate, keep kinetic + strain + hourglass + contact energy within 0.5% of its initial
+/// value. Measured: 0.46% (with the gap to the closest point instead of the image point 1.26%, with barycentric
+/// reactions 0.12%; docs/surface-contact.md).
+#[test]
+fn energy_is_conserved_through_a_surface_contact_3d() {
+    let mut settings = surface_settings(DX, 0.0, 0.0);
+    settings.viscosity = None;
+    let d2 = 0.8 * DX;
+    let lower = block3_with_surface(
+        "lower",
+        [-1.2e-3, -1.2e-3, -1.2e-3],
+        [12, 12, 6],
+        DX,
+        [0.0, 0.0, 2.0],
+    );
+    let upper = block3_with_surface(
+        "upper",
+        [-1.2e-3, -1.2e-3, 0.0],
+        [15, 15, 8],
+        d2,
+        [0.0, 0.0, -2.0],
+    );
+    let mut solver = Tl3::new(settings, vec![lower, upper], TlSettings::default()).unwrap();
+    let e0 = total_energy(&solver);
+    let (mut worst, mut touched): (f64, bool) = (0.0, false);
+    while solver.time() < 2e-6 {
+        solver.step().unwrap();
+        touched |= solver.contact_energy() > 0.0;
+        worst = worst.max((total_energy(&solver) / e0 - 1.0).abs());
+    }
+    let apart = solver.contact_energy() == 0.0;
+    println!(
+        "3D boxes (dx, 0.8 dx) face to face: largest energy deviation {:.4}% (touched {touched}, apart after {apart})",
+        100.0 * worst
+    );
+    assert!(touched && apart);
+    assert!(worst < 0.005, "{worst}");
+}

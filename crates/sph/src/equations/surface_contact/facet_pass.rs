@@ -1,11 +1,15 @@
-//! The 3D contact law, one slave vertex at a time: its gap to the nearest master triangle, the normal penalty and
-//! dashpot force, the elastic-slip friction in the tangent plane, and the reactions spread over the image of its
-//! tributary cell on the master surface.
+//! The 3D contact law, one slave vertex at a time: the nearest master triangle, the gap to the master's image
+//! point along its normal, the normal penalty and dashpot force, the elastic-slip friction in the tangent plane,
+//! and the reactions spread over the image of the vertex's tributary cell on the master surface.
 
 use super::pass::{Contribution, PassResult};
 use super::{SurfaceContact, SurfaceContactSettings, MAX_PENETRATION};
-use crate::math::Real;
+use crate::math::{Real, Vector};
 use crate::neighbours::CellGrid;
+
+/// Closest-point gap, in triangle sizes, below which a vertex's image point is sought (the image point of a curved
+/// master surface lies a little inside its triangles).
+const NEAR: Real = 0.1;
 
 impl<const D: usize> SurfaceContact<D> {
     /// The pass of slave vertex `v` in 3D: its gap to the nearest master triangle, its force and the reactions;
@@ -43,19 +47,26 @@ impl<const D: usize> SurfaceContact<D> {
                 ..none
             };
         }
-        if self.normal[v].dot(&n) >= 0.0 || gap >= 0.0 || -gap > MAX_PENETRATION * size {
+        // Near enough to touch: the gap to the master's image point (its linear interpolation averaged over the image
+        // of the vertex's tributary cell, with the weights that spread the reaction), so that the reactions are the
+        // gradient of the energy; between flat faces it is the distance to the closest triangle's plane.
+        if self.normal[v].dot(&n) >= 0.0 || gap >= NEAR * size || -gap > MAX_PENETRATION * size {
             return none;
         }
-        let w_rel = self.velocity[v] - self.facet_point(&at, &self.velocity);
+        let weights = self.facet_image_weights(v, &at, grid, (-gap).max(0.0));
+        let image = |values: &[Vector<D>]| -> Vector<D> {
+            weights.iter().map(|&(u, w)| values[u as usize] * w).sum()
+        };
+        let gap = (y - image(&self.position)).dot(&n);
+        if gap >= 0.0 {
+            return none;
+        }
+        let w_rel = self.velocity[v] - image(&self.velocity);
         let area = self.area[v];
         let f_n = (eps * area * (-gap) - dashpot * area * w_rel.dot(&n)).max(0.0);
         let tangential = self.friction_force(v, &n, &w_rel, f_n, eps * area * dt, mu);
         let force = (n * f_n + tangential) * 0.5;
-        let reactions = self
-            .facet_image_weights(v, &at, grid, -gap)
-            .into_iter()
-            .map(|(u, w)| (u, -force * w))
-            .collect();
+        let reactions = weights.into_iter().map(|(u, w)| (u, -force * w)).collect();
         PassResult {
             contribution: Some(Contribution {
                 slave: v as u32,
