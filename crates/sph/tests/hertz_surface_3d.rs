@@ -136,10 +136,10 @@ fn report(dx: f64, h: &HertzRun) {
 
 /// The CI size: sphere radius 60 dx, cap 18 dx wide and 15 deep, box 42 x 42 x 15 spacings, 2 x 40 m/s, 0.7 us.
 /// At the instants with a >= 5 dx (5.0-6.0 dx) the largest contact pressure is within 10% of p0 and the contact
-/// radius from the traction's second moment within 10% of a. Measured: p_max / p0 0.937-0.958 (largest deviation
-/// 6.3%), second-moment radius 4-7% above a (6.7%); the radius of the penetrating vertices' area, a staircase of
-/// whole vertex cells, 2-11% above a (11.2%, printed, not asserted): the contact is slightly wider and flatter
-/// than Hertz's, as a penalty layer of compliance dx / M makes it.
+/// radius from the traction's second moment within 10% of a. Measured: p_max / p0 0.929-0.950 (largest deviation
+/// 7.1%), second-moment radius 5.5-6.8% above a (6.8%); the radius of the penetrating vertices' area, a staircase
+/// of whole vertex cells, 2.7-10.5% above a (10.5%, printed, not asserted): the contact is slightly wider and
+/// flatter than Hertz's, as a penalty layer of compliance dx / M makes it.
 #[test]
 fn point_contact_pressure_and_radius_match_hertz_with_the_surface_contact_3d() {
     let dx = 0.1e-3;
@@ -158,8 +158,8 @@ fn point_contact_pressure_and_radius_match_hertz_with_the_surface_contact_3d() {
 }
 
 /// The larger run: bodies about 1.3 times wider and deeper (cap 22 dx wide and 18 deep, box 48 x 48 x 18), the
-/// same sphere, speed and spacing, to 0.8 us (a up to 6.5 dx). Measured (67 s): p_max / p0 0.95-0.96 (largest
-/// deviation 5.2%), contact radius from the second moment 6.7% and from the area 10.9% above a.
+/// same sphere, speed and spacing, to 0.8 us (a up to 6.5 dx). Measured (43 s): p_max / p0 0.94-0.95 (largest
+/// deviation 5.9%), contact radius from the second moment 6.8% and from the area 10.1% above a.
 #[test]
 #[ignore]
 fn point_contact_against_hertz_larger_bodies() {

@@ -44,22 +44,26 @@
 //! step scale as 1/dx and dx: the contact is refined with the particles.
 //!
 //! **3D.** A body's surface is a set of triangles ([`SurfaceMesh`]) through vertices carried exactly as in 2D.
-//! Each vertex of one body is projected on the nearest triangle of another (closest point on the triangle,
-//! barycentric weights `w`), the gap `g = (y_v - c) . n` along the triangle's own outward normal (the distance to
-//! its plane when the foot lies inside it); no contact beyond an open edge of the master surface. The law is the
+//! Each vertex of one body is projected on the nearest triangle of another (closest point `c` on the triangle,
+//! barycentric weights `w`), which gives the contact's normal `n` (the triangle's own, outward), the
+//! pass-through and reach checks with `(y_v - c) . n`; no contact beyond an open edge of the master surface. The
+//! gap itself is taken to the master's image point `c_I = sum_j W_j y_j`, with the weights `W_j` that spread the
+//! reaction (below): `g = (y_v - c_I) . n`. Between flat faces `c_I` lies in the triangles' plane and `g` is the
+//! distance to it, as with `c`; with `c_I` the spread reactions are the gradient of the energy (up to the weights'
+//! own variation), which the barycentric closest point `c` would not make them: through a face-to-face impact of
+//! boxes the energy is kept within 0.46%, against 1.26% with the gap to `c` (0.12% with barycentric reactions,
+//! which fail the patch test). The law is the
 //! 2D one with `A_v` the vertex's tributary area, a third of each adjacent triangle's area, and the friction's
 //! slip the relative velocity's part in the tangent plane. The reaction is spread over the image of the vertex's
 //! tributary cell (its third of each triangle: the quadrilateral vertex - edge midpoint - centroid - edge
 //! midpoint) on the master surface: each quadrilateral is projected along every facing master triangle's normal
 //! onto its plane, clipped to the triangle, and the triangle's linear shape functions are integrated exactly over
 //! the clipped piece. Between flat faces the cells tile the master exactly, so a uniform pressure loads both faces
-//! uniformly (the patch test, exactly); the barycentric point load `-w f` on the master's three vertices (the exact
-//! gradient of the energy inside a triangle) does not: 21% deviation from the mean pressure on boxes of spacings dx
-//! and 0.7 dx, against 0.04% with the spread. A vertex found straight inside a triangle deeper than half its size
+//! uniformly (the patch test, exactly); the barycentric point load `-w f` on the master's three vertices does not:
+//! 21% deviation from the mean pressure on boxes of spacings dx and 0.7 dx, against 0.04% with the spread. A vertex found straight inside a triangle deeper than half its size
 //! `sqrt(2 A_T)` is reported as passed through. The stable step is the 2D expression with the tributary area: for
 //! `s = 1`, `A = dx^2` and one carrier of mass `rho dx^3`, again `omega = sqrt(2) c_p / dx`, as in 2D below the
-//! lattice's `2 c_p / dx`. As in 2D the spread differs from the exact gradient by forces that sum to zero, so
-//! linear momentum is exact and energy and angular momentum are kept up to their small moment.
+//! lattice's `2 c_p / dx`. Linear momentum is exact (every force has its equal and opposite reaction).
 //!
 //! References: node-to-segment penalty contact with two passes (Wriggers, "Computational Contact Mechanics",
 //! 2006, ch. 8; Hallquist et al., LS-DYNA's penalty contact); the reaction spread over the tributary image as in
