@@ -1,9 +1,10 @@
 //! The surface-to-surface contact in 3D (total-Lagrangian, triangulated surfaces): the contact patch test with
-//! unlike spacings; Coulomb friction in an oblique impact; checkpoints.
+//! unlike spacings; Coulomb friction in an oblique impact; energy through an impact; checkpoints, thread-count
+//! independence, set-up errors.
 
 mod common;
 
-use common::block3_with_surface;
+use common::{block3_with_surface, with_threads};
 use sph::diagnostics::body_stats;
 use sph::equations::surface_contact::SurfaceContactSettings;
 use sph::total_lagrangian::checkpoint::TlCheckpoint;
@@ -161,37 +162,40 @@ fn friction_impulse_is_mu_times_the_normal_impulse_while_sliding_3d() {
     assert!(angle < 1.0, "{angle}");
 }
 
+/// A small plate struck by a box at (1, 0.5, -1) m/s, touching from the start, with friction and damping.
+fn sliding_boxes() -> Tl3 {
+    let plate = block3_with_surface("plate", [-1e-3, -1e-3, -0.8e-3], [10, 10, 4], DX, [0.0; 3]);
+    let striker = block3_with_surface(
+        "striker",
+        [-0.6e-3, -0.6e-3, 0.0],
+        [6, 6, 4],
+        DX,
+        [1.0, 0.5, -1.0],
+    );
+    Tl3::new(
+        surface_settings(DX, 1.0, 0.3),
+        vec![plate, striker],
+        TlSettings::default(),
+    )
+    .unwrap()
+}
+
+/// The bits of the particles' positions and velocities and of the time.
+fn state_bits(s: &Tl3) -> Vec<u64> {
+    let p = s.particles();
+    p.position
+        .iter()
+        .chain(&p.velocity)
+        .flat_map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
+        .chain([s.time().to_bits()])
+        .collect()
+}
+
 /// A 3D run with the surface contact and friction restored from a checkpoint continues bit for bit (the contact's
 /// friction forces are in the checkpoint).
 #[test]
 fn restored_3d_surface_contact_continues_bit_for_bit() {
-    let solver = || {
-        let plate =
-            block3_with_surface("plate", [-1e-3, -1e-3, -0.8e-3], [10, 10, 4], DX, [0.0; 3]);
-        let striker = block3_with_surface(
-            "striker",
-            [-0.6e-3, -0.6e-3, 0.0],
-            [6, 6, 4],
-            DX,
-            [1.0, 0.5, -1.0],
-        );
-        Tl3::new(
-            surface_settings(DX, 1.0, 0.3),
-            vec![plate, striker],
-            TlSettings::default(),
-        )
-        .unwrap()
-    };
-    let bits = |s: &Tl3| -> Vec<u64> {
-        let p = s.particles();
-        p.position
-            .iter()
-            .chain(&p.velocity)
-            .flat_map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
-            .chain([s.time().to_bits()])
-            .collect()
-    };
-    let mut a = solver();
+    let mut a = sliding_boxes();
     for _ in 0..30 {
         a.step().unwrap();
     }
@@ -201,13 +205,28 @@ fn restored_3d_surface_contact_continues_bit_for_bit() {
     for _ in 0..30 {
         a.step().unwrap();
     }
-    let mut b = solver();
+    let mut b = sliding_boxes();
     b.restore(TlCheckpoint::from_bytes(&bytes).unwrap())
         .unwrap();
     for _ in 0..30 {
         b.step().unwrap();
     }
-    assert_eq!(bits(&a), bits(&b));
+    assert_eq!(state_bits(&a), state_bits(&b));
+}
+
+/// The 3D surface contact's results do not depend on the thread count.
+#[test]
+fn surface_contact_3d_results_do_not_depend_on_the_thread_count() {
+    let run = |threads| {
+        with_threads(threads, || {
+            let mut s = sliding_boxes();
+            for _ in 0..30 {
+                s.step().unwrap();
+            }
+            state_bits(&s)
+        })
+    };
+    assert_eq!(run(1), run(2));
 }
 
 /// A 3D body without a triangulated contact surface is refused at set-up, naming it.
