@@ -166,7 +166,10 @@ impl<const D: usize> SurfaceContact<D> {
         spacing: &[Real],
         carriers: impl Fn(usize, &Vector<D>) -> Vec<(u32, Real)>,
     ) -> Self {
-        assert_eq!(D, 2, "surface contact is implemented in 2D");
+        assert_eq!(
+            D, 2,
+            "polyline contact surfaces are 2D; 3D ones are built by `from_meshes`"
+        );
         let mut s = SurfaceContact::<D>::default();
         for (b, body_chains) in chains.iter().enumerate() {
             for chain in body_chains {
