@@ -1,5 +1,5 @@
-//! Surface-to-surface penalty contact between bodies (2D): contact at the bodies' surfaces, not at the particle
-//! lattice.
+//! Surface-to-surface penalty contact between bodies (2D and 3D): contact at the bodies' surfaces, not at the
+//! particle lattice. The 2D law is described first; the 3D one (triangles) after it, under **3D**.
 //!
 //! **Surfaces.** Each body's contact surface is a set of polylines ([`SurfaceChain`]) through surface points
 //! attached to surface particles: vertex `v` of particle `p` lies at `y_v = x_p + F_p d_v`, with `d_v` the
@@ -43,17 +43,45 @@
 //! `m = rho dx^2`: `omega = sqrt(2) c_p / dx`, below the bulk lattice's `2 c_p / dx`. Both `eps` and the time
 //! step scale as 1/dx and dx: the contact is refined with the particles.
 //!
+//! **3D.** A body's surface is a set of triangles ([`SurfaceMesh`]) through vertices carried exactly as in 2D.
+//! Each vertex of one body is projected on the nearest triangle of another (closest point `c` on the triangle,
+//! barycentric weights `w`), which gives the contact's normal `n` (the triangle's own, outward), the
+//! pass-through and reach checks with `(y_v - c) . n`; no contact beyond an open edge of the master surface. The
+//! gap itself is taken to the master's image point `c_I = sum_j W_j y_j`, with the weights `W_j` that spread the
+//! reaction (below): `g = (y_v - c_I) . n`. Between flat faces `c_I` lies in the triangles' plane and `g` is the
+//! distance to it, as with `c`; with `c_I` the spread reactions are the gradient of the energy (up to the weights'
+//! own variation), which the barycentric closest point `c` would not make them: through a face-to-face impact of
+//! boxes the energy is kept within 0.46%, against 1.26% with the gap to `c` (0.12% with barycentric reactions,
+//! which fail the patch test). The law is the
+//! 2D one with `A_v` the vertex's tributary area, a third of each adjacent triangle's area, and the friction's
+//! slip the relative velocity's part in the tangent plane. The reaction is spread over the image of the vertex's
+//! tributary cell (its third of each triangle: the quadrilateral vertex - edge midpoint - centroid - edge
+//! midpoint) on the master surface: each quadrilateral is projected along every facing master triangle's normal
+//! onto its plane, clipped to the triangle, and the triangle's linear shape functions are integrated exactly over
+//! the clipped piece. Between flat faces the cells tile the master exactly, so a uniform pressure loads both faces
+//! uniformly (the patch test, exactly); the barycentric point load `-w f` on the master's three vertices does not:
+//! 21% deviation from the mean pressure on boxes of spacings dx and 0.7 dx, against 0.04% with the spread. A vertex found straight inside a triangle deeper than half its size
+//! `sqrt(2 A_T)` is reported as passed through. The stable step is the 2D expression with the tributary area: for
+//! `s = 1`, `A = dx^2` and one carrier of mass `rho dx^3`, again `omega = sqrt(2) c_p / dx`, as in 2D below the
+//! lattice's `2 c_p / dx`. Linear momentum is exact (every force has its equal and opposite reaction).
+//!
 //! References: node-to-segment penalty contact with two passes (Wriggers, "Computational Contact Mechanics",
 //! 2006, ch. 8; Hallquist et al., LS-DYNA's penalty contact); the reaction spread over the tributary image as in
-//! segment-to-segment (mortar) methods (Puso & Laursen 2004), which pass the patch test.
+//! segment-to-segment (mortar) methods (Puso & Laursen 2004), which pass the patch test; in 3D the mortar
+//! integrals by clipping the projected cells against the master triangles (Puso & Laursen 2004, sec. 3).
 
 mod diagnostics;
+mod facet_image;
+mod facet_pass;
+mod facet_projection;
+mod mesh;
 mod pass;
 mod projection;
 mod settings;
 mod state;
 
 use crate::math::{Matrix, Real, Vector};
+pub use mesh::SurfaceMesh;
 use rayon::prelude::*;
 pub use settings::SurfaceContactSettings;
 pub use state::SurfaceContactState;
@@ -94,11 +122,14 @@ pub struct SurfaceContact<const D: usize> {
     body: Vec<u16>,
     offset0: Vec<Vector<D>>,
     normal0: Vec<Vector<D>>,
+    /// The chains' neighbours of each vertex (2D; empty in 3D).
     prev: Vec<u32>,
     next: Vec<u32>,
+    /// The triangles of the surfaces (3D; empty in 2D).
+    facets: mesh::Facets,
     /// Tributary length of each vertex, reference configuration, m (m^2 in 3D).
     area: Vec<Real>,
-    /// Longest segment, reference configuration, m.
+    /// Longest segment (triangle edge in 3D), reference configuration, m.
     longest: Real,
     /// Particle spacing dx at each vertex (its particle's), m: sets the penalty `s M / dx`.
     spacing: Vec<Real>,
@@ -135,7 +166,10 @@ impl<const D: usize> SurfaceContact<D> {
         spacing: &[Real],
         carriers: impl Fn(usize, &Vector<D>) -> Vec<(u32, Real)>,
     ) -> Self {
-        assert_eq!(D, 2, "surface contact is implemented in 2D");
+        assert_eq!(
+            D, 2,
+            "polyline contact surfaces are 2D; 3D ones are built by `from_meshes`"
+        );
         let mut s = SurfaceContact::<D>::default();
         for (b, body_chains) in chains.iter().enumerate() {
             for chain in body_chains {
@@ -166,6 +200,36 @@ impl<const D: usize> SurfaceContact<D> {
                 }
             }
         }
+        s.set_up_vertices(reference, spacing, carriers);
+        let n = s.particle.len();
+        s.area = (0..n)
+            .map(|v| {
+                let half = |u: u32| {
+                    if u == NONE {
+                        0.0
+                    } else {
+                        0.5 * (s.position[u as usize] - s.position[v]).norm()
+                    }
+                };
+                half(s.prev[v]) + half(s.next[v])
+            })
+            .collect();
+        s.longest = (0..n)
+            .filter(|&v| s.next[v] != NONE)
+            .map(|v| (s.position[s.next[v] as usize] - s.position[v]).norm())
+            .fold(0.0, Real::max);
+        s
+    }
+
+    /// Sets the vertices' reference and current geometry, spacings, carriers and zero state from the vertices'
+    /// particles, offsets and normals pushed so far.
+    fn set_up_vertices(
+        &mut self,
+        reference: &[Vector<D>],
+        spacing: &[Real],
+        carriers: impl Fn(usize, &Vector<D>) -> Vec<(u32, Real)>,
+    ) {
+        let s = self;
         let n = s.particle.len();
         s.position = (0..n)
             .map(|v| reference[s.particle[v] as usize] + s.offset0[v])
@@ -184,23 +248,6 @@ impl<const D: usize> SurfaceContact<D> {
         s.force = vec![Vector::<D>::zeros(); n];
         s.penetration = vec![0.0; n];
         s.passed_through = vec![0.0; n];
-        s.area = (0..n)
-            .map(|v| {
-                let half = |u: u32| {
-                    if u == NONE {
-                        0.0
-                    } else {
-                        0.5 * (s.position[u as usize] - s.position[v]).norm()
-                    }
-                };
-                half(s.prev[v]) + half(s.next[v])
-            })
-            .collect();
-        s.longest = (0..n)
-            .filter(|&v| s.next[v] != NONE)
-            .map(|v| (s.position[s.next[v] as usize] - s.position[v]).norm())
-            .fold(0.0, Real::max);
-        s
     }
 
     /// Number of surface vertices.
@@ -302,5 +349,7 @@ pub fn segment_normal<const D: usize>(a: &Vector<D>, b: &Vector<D>) -> Vector<D>
     right_normal(&(b - a)).normalize()
 }
 
+#[cfg(test)]
+mod facet_tests;
 #[cfg(test)]
 mod tests;
