@@ -84,11 +84,11 @@ def _run_in_child(out, overrides):
     case = gearsph.Case.embedded("block-impact")
     for s in overrides:
         case = case.set(s)
-    return gearsph.run(case, out=out, threads=1, progress=False, figures=False).summary["steps"]
+    return gearsph.run(case, out=out, progress=False, figures=False).summary["steps"]
 
 
 def test_a_forked_child_runs_with_its_own_threads(tmp_path, small_blocks):
-    """docs/python.md: after a run in the parent, a child forked from it runs with `threads=` (a fresh pool)."""
+    """docs/python.md: after a run in the parent, a child forked from it runs as the parent does (its own pool)."""
     import multiprocessing
 
     parent = gearsph.run(small_blocks, out=tmp_path / "parent", progress=False, figures=False)

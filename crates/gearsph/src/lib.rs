@@ -22,6 +22,7 @@ pub mod report;
 pub mod run;
 pub mod solver_choice;
 pub mod surfaces;
+pub mod threads;
 pub mod vtk;
 
 pub use error::{AppError, AppResult};

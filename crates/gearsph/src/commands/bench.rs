@@ -201,7 +201,10 @@ fn peak_memory_bytes() -> Option<u64> {
 
 /// Runs the benchmark.
 pub fn bench_command(a: &BenchArgs) -> AppResult<()> {
-    super::run_cmd::set_threads(a.threads)?;
+    crate::threads::in_pool(a.threads, || bench_in_pool(a))
+}
+
+fn bench_in_pool(a: &BenchArgs) -> AppResult<()> {
     if let Some(name) = &a.case {
         return time_case(name, &a.set);
     }

@@ -2,7 +2,6 @@
 
 use crate::case::load_case;
 use crate::commands::gear_cmd::parse_line_load;
-use crate::commands::run_cmd::set_threads;
 use crate::mesh::outputs::{summary, write_figures, write_mesh_csv};
 use crate::mesh::{run_mesh, MeshLoad, MeshOptions};
 use crate::output::write_atomic;
@@ -237,7 +236,10 @@ pub fn mesh_case(
 
 /// Runs the analysis and writes its outputs.
 pub fn mesh_command(a: &MeshArgs) -> AppResult<()> {
-    set_threads(a.threads)?;
+    crate::threads::in_pool(a.threads, || mesh_in_pool(a))
+}
+
+fn mesh_in_pool(a: &MeshArgs) -> AppResult<()> {
     let study = mesh_study(a, Some(progress))?;
     let result = &study.result;
     println!(

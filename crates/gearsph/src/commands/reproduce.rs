@@ -3,7 +3,7 @@
 //! recommended scheme, also the impact of the gears on their axes (`reproduce_axes`).
 
 use super::reproduce_axes::axes_section;
-use super::run_cmd::{command_line, embedded_case, print_result_line, set_threads};
+use super::run_cmd::{command_line, embedded_case, print_result_line};
 use crate::figures::SCALE_PERCENTILE;
 use crate::gear_stress::hertz_deviation;
 use crate::report::{ordinal, relative_to, study_figures, FieldScale, GearOutlines, StudyRun};
@@ -149,7 +149,10 @@ pub const SPEEDS_RPM: [f64; 3] = [60.0, 120.0, 240.0];
 
 /// Runs the study.
 pub fn reproduce_command(a: &ReproduceArgs) -> AppResult<()> {
-    set_threads(a.threads)?;
+    crate::threads::in_pool(a.threads, || reproduce_in_pool(a))
+}
+
+fn reproduce_in_pool(a: &ReproduceArgs) -> AppResult<()> {
     let mut report = String::from("# gearsph: Imin & Geni (2014) gear meshing impact study\n\n");
     for (k, scheme) in a.scheme.runs().into_iter().enumerate() {
         let out = a.out.join(scheme.subdir);

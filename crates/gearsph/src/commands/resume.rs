@@ -1,7 +1,7 @@
 //! `gearsph resume DIR`: continues a run from the `checkpoint.bin` in its output directory, with the case of
 //! its `case.toml`; the outputs are those of the uninterrupted run, bit for bit.
 
-use super::run_cmd::{command_line, interrupt_flag, print_result_line, set_threads};
+use super::run_cmd::{command_line, interrupt_flag, print_result_line};
 use crate::case::Case;
 use crate::checkpoint::read_checkpoint_file;
 use crate::run::{resume_case, RunControl, RunOptions, RunResult};
@@ -23,7 +23,10 @@ pub struct ResumeArgs {
 
 /// Resumes a run.
 pub fn resume_command(a: &ResumeArgs) -> AppResult<()> {
-    set_threads(a.threads)?;
+    crate::threads::in_pool(a.threads, || resume_in_pool(a))
+}
+
+fn resume_in_pool(a: &ResumeArgs) -> AppResult<()> {
     let opts = RunOptions {
         out_dir: a.dir.clone(),
         force: false,

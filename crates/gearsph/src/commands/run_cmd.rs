@@ -3,6 +3,7 @@
 use crate::case::{embedded, load_case, Case};
 use crate::error::EXIT_INTERRUPTED;
 use crate::run::{check_facts, describe_case, run_case_with, RunControl, RunOptions};
+use crate::threads::in_pool;
 use crate::{AppError, AppResult};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -72,22 +73,6 @@ pub struct InitArgs {
     pub output: Option<PathBuf>,
 }
 
-/// Sets the worker thread count once for the process.
-pub fn set_threads(threads: Option<usize>) -> AppResult<()> {
-    if let Some(n) = threads {
-        if n == 0 {
-            return Err(AppError::bad_input(
-                "--threads 0: the thread count must be at least 1",
-            ));
-        }
-        // A second initialisation (tests calling run twice) keeps the first pool; that is harmless.
-        let _ = rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global();
-    }
-    Ok(())
-}
-
 /// The process's Ctrl-C flag; the handler is installed on first use, once per process. The first Ctrl-C sets
 /// the flag, and a run stops at its next step boundary, writes its outputs and a checkpoint, and exits with
 /// code 130; a second Ctrl-C ends the process at once with code 130 (files are written atomically, so none is
@@ -121,7 +106,10 @@ pub fn command_line() -> String {
 
 /// Runs a case.
 pub fn run_command(a: &RunArgs) -> AppResult<()> {
-    set_threads(a.threads)?;
+    in_pool(a.threads, || run_in_pool(a))
+}
+
+fn run_in_pool(a: &RunArgs) -> AppResult<()> {
     let (case, stem) = load_case(a.case.as_deref(), &a.set)?;
     let out_dir = a.out.clone().unwrap_or_else(|| case.output_dir(&stem));
     let opts = RunOptions {
