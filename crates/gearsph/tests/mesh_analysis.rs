@@ -101,9 +101,12 @@ fn split_tangent_gives_the_equilibrium_of_the_full_tangent() {
         1e-6 * f.root_stress[1]
     );
     assert!(s.residual < RESIDUAL_TOLERANCE && f.residual < RESIDUAL_TOLERANCE);
-    assert!(deviation.abs() < 0.005, "{deviation}");
+    // Both are equilibria of the same forces to within the residual tolerance, so they may differ by twice it
+    // (measured 2.5e-6, docs/validation.md), not by the 0.5% once asked.
+    assert!(deviation.abs() < 2.0 * RESIDUAL_TOLERANCE, "{deviation}");
     for k in 0..2 {
-        assert!((s.root_stress[k] / f.root_stress[k] - 1.0).abs() < 0.005);
+        let d = s.root_stress[k] / f.root_stress[k] - 1.0;
+        assert!(d.abs() < 2.0 * RESIDUAL_TOLERANCE, "root stress {k}: {d}");
     }
     assert_eq!(s.pairs_in_contact, f.pairs_in_contact);
     assert_eq!(split.cost.assemblies, 1);

@@ -129,8 +129,9 @@ fn torque_on_the_hub_balances_energy_and_angular_momentum() {
         100.0 * worst_momentum
     );
     assert!(strain > 1e-3 * hub.work, "the ring must strain: {strain}");
-    assert!(worst_energy < 5e-3, "{worst_energy}");
-    assert!(worst_momentum < 1e-2, "{worst_momentum}");
+    // Measured 1e-6 and 1e-7 (docs/validation.md); the bounds leave a factor 10.
+    assert!(worst_energy < 1e-5, "{worst_energy}");
+    assert!(worst_momentum < 1e-6, "{worst_momentum}");
 }
 
 /// A ring spinning against a held hub is stopped by it: the reaction torque on the hub equals the rate of
@@ -162,7 +163,8 @@ fn held_hub_takes_the_torque_that_stops_the_ring() {
     assert_eq!(state.angle, 0.0);
     assert_eq!(state.omega, 0.0);
     assert!(largest > 0.0);
-    assert!(worst < 0.01 * largest, "{worst} of {largest}");
+    // Measured 1e-5 of the largest rate (docs/validation.md); the bound leaves a factor 10.
+    assert!(worst < 1e-4 * largest, "{worst} of {largest}");
 }
 
 /// A solver restored from a checkpoint of a run with a hub continues bit for bit: particles and hub state.
@@ -320,5 +322,6 @@ fn held_hub_stops_a_3d_ring() {
     );
     assert_eq!(s.hubs()[0].state().angle, 0.0);
     assert!(largest > 0.0);
-    assert!(worst < 0.01 * largest, "{worst} of {largest}");
+    // Measured 1e-5 of the largest rate (docs/validation.md); the bound leaves a factor 10.
+    assert!(worst < 1e-4 * largest, "{worst} of {largest}");
 }
