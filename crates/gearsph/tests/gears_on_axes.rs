@@ -25,8 +25,7 @@ const COARSE: &str = "discretization.spacing=0.4e-3";
 
 /// With viscosity and contact damping off, the energy of the pair (kinetic energy of the particles and of the
 /// hubs' lumped inertia, strain, hourglass and contact energy) changes by the work of the driving and load
-/// torques, within 1% of the initial energy, through the impact; 3-tooth sectors (one-tooth sectors depart by
-/// 1.13%, docs/validation.md).
+/// torques, within 2% of the largest energy stored in the impact (strain, hourglass, contact); 3-tooth sectors.
 #[test]
 fn energy_of_gears_on_axes_balances_the_work_of_the_torques() {
     let case = axes_case(&[
@@ -64,7 +63,7 @@ fn energy_of_gears_on_axes_balances_the_work_of_the_torques() {
     while s.time() < 25e-6 {
         s.step().unwrap();
         let (e, work, stored) = energy(&s);
-        worst = worst.max((e - e0 - work).abs() / e0);
+        worst = worst.max((e - e0 - work).abs());
         most_stored = most_stored.max(stored);
         most_work = most_work.max(work.abs());
     }
@@ -72,12 +71,16 @@ fn energy_of_gears_on_axes_balances_the_work_of_the_torques() {
     println!(
         "gears on axes, 25 us: initial energy {e0:.4} J/m, largest stored (strain, hourglass, contact) \
          {most_stored:.4e} J/m, largest |work of the torques| {most_work:.4e} J/m, contact force at the end \
-         {f:.3e} N/m; largest deviation of the balance {:.4}% of the initial energy",
-        100.0 * worst
+         {f:.3e} N/m; largest deviation of the balance {worst:.4e} J/m: {:.4}% of the initial energy, {:.4}% of \
+         the largest stored",
+        100.0 * worst / e0,
+        100.0 * worst / most_stored
     );
     assert!(most_stored > 1e-3 * e0, "the impact must strain the gears");
     assert!(most_work > 0.0);
-    assert!(worst < 0.01, "{worst}");
+    // Against the energy the impact stores, not the initial kinetic energy (three times more, most of it the
+    // rigid rotation): measured 1.76% (0.60% of the initial energy); docs/validation.md.
+    assert!(worst < 0.02 * most_stored, "{worst} J/m of {most_stored} J/m stored");
 }
 
 /// A run of gears on their axes stopped at 3 us and resumed from its checkpoint ends with the history of the
