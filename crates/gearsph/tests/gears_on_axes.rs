@@ -80,7 +80,10 @@ fn energy_of_gears_on_axes_balances_the_work_of_the_torques() {
     assert!(most_work > 0.0);
     // Against the energy the impact stores, not the initial kinetic energy (three times more, most of it the
     // rigid rotation): measured 1.76% (0.60% of the initial energy); docs/validation.md.
-    assert!(worst < 0.02 * most_stored, "{worst} J/m of {most_stored} J/m stored");
+    assert!(
+        worst < 0.02 * most_stored,
+        "{worst} J/m of {most_stored} J/m stored"
+    );
 }
 
 /// A run of gears on their axes stopped at 3 us and resumed from its checkpoint ends with the history of the
