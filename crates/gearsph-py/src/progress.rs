@@ -21,7 +21,8 @@ const SIGNAL_POLL: Duration = Duration::from_millis(50);
 pub struct Watch {
     stop: Arc<AtomicBool>,
     raised: Arc<Mutex<Option<PyErr>>>,
-    hook: ProgressHook,
+    /// The hook that calls the callable; none without one (the run then never takes the GIL).
+    hook: Option<ProgressHook>,
 }
 
 impl Watch {
@@ -30,20 +31,21 @@ impl Watch {
         let stop = Arc::new(AtomicBool::new(false));
         let raised: Arc<Mutex<Option<PyErr>>> = Arc::new(Mutex::new(None));
         let (flag, kept) = (stop.clone(), raised.clone());
-        let hook = ProgressHook(Arc::new(move |p: RunProgress| {
-            Python::attach(|py| {
-                let mut kept = kept.lock().unwrap_or_else(|e| e.into_inner());
-                if kept.is_some() {
-                    return;
-                }
-                let Some(f) = &callback else { return };
-                let args = (p.time, p.end_time, p.steps, p.particle_steps_per_second);
-                if let Err(e) = f.call1(py, args) {
-                    *kept = Some(e);
-                    flag.store(true, Ordering::SeqCst);
-                }
-            })
-        }));
+        let hook = callback.map(|f| {
+            ProgressHook(Arc::new(move |p: RunProgress| {
+                Python::attach(|py| {
+                    let mut kept = kept.lock().unwrap_or_else(|e| e.into_inner());
+                    if kept.is_some() {
+                        return;
+                    }
+                    let args = (p.time, p.end_time, p.steps, p.particle_steps_per_second);
+                    if let Err(e) = f.call1(py, args) {
+                        *kept = Some(e);
+                        flag.store(true, Ordering::SeqCst);
+                    }
+                })
+            }))
+        });
         Watch { stop, raised, hook }
     }
 
@@ -51,7 +53,7 @@ impl Watch {
     pub fn control(&self) -> RunControl {
         RunControl {
             stop: Some(self.stop.clone()),
-            progress: Some(self.hook.clone()),
+            progress: self.hook.clone(),
             ..RunControl::default()
         }
     }
