@@ -71,15 +71,13 @@ pub fn read_snapshot<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py,
         if matches!(e.name.as_str(), "connectivity" | "offsets" | "types") {
             continue;
         }
-        let block = |len: usize| -> PyResult<&[u8]> {
-            data.get(e.offset + 8..e.offset + 8 + len)
+        let bytes = |from: usize, len: usize| -> PyResult<&[u8]> {
+            data.get(from..from + len)
                 .ok_or_else(|| bad(&path, &format!("array {} is cut short", e.name)))
         };
-        let count_bytes = data
-            .get(e.offset..e.offset + 8)
-            .ok_or_else(|| bad(&path, &format!("array {} is cut short", e.name)))?;
-        let len = u64::from_le_bytes(count_bytes.try_into().expect("8 bytes")) as usize;
-        let raw = block(len)?;
+        let count = bytes(e.offset, 8)?;
+        let len = u64::from_le_bytes(count.try_into().expect("8 bytes")) as usize;
+        let raw = bytes(e.offset + 8, len)?;
         let array = match e.kind.as_str() {
             "Float64" => values(py, raw, f64::from_le_bytes).into_any(),
             "Int32" => values(py, raw, i32::from_le_bytes).into_any(),

@@ -22,11 +22,7 @@ impl<const D: usize> SurfaceContact<D> {
         settings: &SurfaceContactSettings,
         dt: Real,
     ) -> PassResult<D> {
-        let (eps, dashpot, mu) = (
-            settings.penalty(self.spacing[v]),
-            settings.dashpot(self.spacing[v]),
-            settings.friction,
-        );
+        let (eps, dashpot, mu) = self.law(v, settings);
         let none = PassResult::none();
         let y = self.position[v];
         let Some(at) = self.closest_facet(grid, &y, self.body[v], radius) else {

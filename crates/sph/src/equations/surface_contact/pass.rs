@@ -36,6 +36,16 @@ impl<const D: usize> PassResult<D> {
 }
 
 impl<const D: usize> SurfaceContact<D> {
+    /// The law at slave vertex `v`, in 2D and 3D alike: penalty per unit area and dashpot at its particle's
+    /// spacing, and the friction coefficient.
+    pub(super) fn law(&self, v: usize, settings: &SurfaceContactSettings) -> (Real, Real, Real) {
+        (
+            settings.penalty(self.spacing[v]),
+            settings.dashpot(self.spacing[v]),
+            settings.friction,
+        )
+    }
+
     /// The pass of slave vertex `v`: its gap to the nearest master surface, its force and the reactions; also
     /// returns the vertex's new friction force and its penetration.
     #[allow(clippy::too_many_arguments)]
@@ -47,11 +57,7 @@ impl<const D: usize> SurfaceContact<D> {
         settings: &SurfaceContactSettings,
         dt: Real,
     ) -> PassResult<D> {
-        let (eps, dashpot, mu) = (
-            settings.penalty(self.spacing[v]),
-            settings.dashpot(self.spacing[v]),
-            settings.friction,
-        );
+        let (eps, dashpot, mu) = self.law(v, settings);
         let none = PassResult::none();
         let y = self.position[v];
         let Some(at) = self.closest(grid, &y, self.body[v], radius) else {
