@@ -6,7 +6,8 @@
 //! - [`GearPair`]: two gears at their working centre distance, contact ratio, backlash, and [`Placement`] of a
 //!   tooth pair in contact.
 //! - [`GearParticles`] / [`GearParticles3`]: square-lattice particle models ([`Gear::particles`]) and models with
-//!   layers that follow the surface ([`Gear::particles_fitted`]); [`extrude`] to 3D.
+//!   layers that follow the surface ([`Gear::particles_fitted`]); [`extrude`] to 3D, [`extrude_fitted`] with
+//!   the triangulated contact surface.
 //! - [`export`]: SVG and CSV outlines, PDB particles.
 //! - [`iso6336`]: ISO 6336 rating numbers of a spur pair (single and mesh stiffness, Y_F / Y_S and root stress by
 //!   method B, Z factors and contact stress).
@@ -30,6 +31,7 @@ mod outline;
 mod pair;
 mod particles;
 pub mod polygon;
+mod solid;
 
 pub use error::GearError;
 pub use fitted::{
@@ -43,7 +45,5 @@ pub use gear::{
 pub use involute::{inv, inv_inverse};
 pub use outline::{Outline, PointKind, Sampling, Teeth, ARC_CHORD_ERROR_MODULES};
 pub use pair::{ContactPoint, GearPair, LineOfAction, PairSpec, Placement, Pose};
-pub use particles::{
-    extrude, GearParticles, GearParticles3, Region, SurfaceLine, MAX_PARTICLES,
-    MIN_PARTICLES_ACROSS_TIP,
-};
+pub use particles::{GearParticles, Region, SurfaceLine, MAX_PARTICLES, MIN_PARTICLES_ACROSS_TIP};
+pub use solid::{extrude, extrude_fitted, GearParticles3, SurfaceMesh3};

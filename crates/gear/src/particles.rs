@@ -1,4 +1,4 @@
-//! Particle models of gears: a square lattice clipped to an outline (2D), and its extrusion (3D).
+//! Plane particle models of gears: a square lattice clipped to an outline ([`crate::solid`] extrudes them to 3D).
 
 use crate::error::{metres, mm, GearError};
 use crate::gear::Gear;
@@ -69,21 +69,6 @@ pub struct SurfaceLine {
     pub normals: Vec<[f64; 2]>,
     /// The line closes on itself (a whole gear).
     pub closed: bool,
-}
-
-/// A particle model extruded along z.
-#[derive(Debug, Clone, PartialEq)]
-pub struct GearParticles3 {
-    /// Particle centres, metres.
-    pub positions: Vec<[f64; 3]>,
-    /// Region of each particle.
-    pub region: Vec<Region>,
-    /// On the surface: in the plane model, or in the first or last layer (the end faces).
-    pub on_surface: Vec<bool>,
-    /// dx^3, m^3.
-    pub volume_per_particle: f64,
-    /// Lattice spacing dx, metres.
-    pub spacing: f64,
 }
 
 impl Gear {
@@ -234,58 +219,4 @@ fn lattice_rows(rings: &[&[[f64; 2]]], centre: [f64; 2], dx: f64) -> Vec<Row> {
         }
     }
     rows
-}
-
-/// Extrudes a plane model into `round(face_width / dx)` layers (at least one) of spacing `dx` at
-/// z = (k + 1/2) dx - n dx / 2, k = 0..n: centred on z = 0, so the modelled width n dx differs from `face_width`
-/// by at most dx / 2. Order: layer by layer, each in the plane model's order.
-pub fn extrude(
-    particles: &GearParticles,
-    face_width: f64,
-    dx: f64,
-) -> Result<GearParticles3, GearError> {
-    if !(dx.is_finite() && dx > 0.0) {
-        return Err(GearError::parameter(
-            "spacing",
-            metres(dx),
-            "must be above 0",
-        ));
-    }
-    if !(face_width.is_finite() && face_width >= dx) {
-        return Err(GearError::parameter(
-            "face_width",
-            metres(face_width),
-            format!("must be at least one particle spacing ({})", mm(dx)),
-        ));
-    }
-    let layers = ((face_width / dx).round() as usize).max(1);
-    if layers.saturating_mul(particles.positions.len()) > MAX_PARTICLES {
-        return Err(GearError::parameter(
-            "spacing",
-            metres(dx),
-            format!(
-                "{} layers of {} particles exceed {MAX_PARTICLES}",
-                layers,
-                particles.positions.len()
-            ),
-        ));
-    }
-    let n = layers * particles.positions.len();
-    let mut out = GearParticles3 {
-        positions: Vec::with_capacity(n),
-        region: Vec::with_capacity(n),
-        on_surface: Vec::with_capacity(n),
-        volume_per_particle: dx * dx * dx,
-        spacing: dx,
-    };
-    for k in 0..layers {
-        let z = (k as f64 + 0.5) * dx - layers as f64 * dx / 2.0;
-        let end_face = k == 0 || k + 1 == layers;
-        for (idx, p) in particles.positions.iter().enumerate() {
-            out.positions.push([p[0], p[1], z]);
-            out.region.push(particles.region[idx]);
-            out.on_surface.push(end_face || particles.on_surface[idx]);
-        }
-    }
-    Ok(out)
 }
