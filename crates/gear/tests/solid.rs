@@ -22,7 +22,8 @@ fn pose() -> Pose {
 }
 
 fn fitted(g: &Gear, teeth: Teeth) -> GearParticles {
-    g.particles_fitted(teeth, M, 0.5e-3, DX, &pose(), 2).unwrap()
+    g.particles_fitted(teeth, M, 0.5e-3, DX, &pose(), 2)
+        .unwrap()
 }
 
 fn solid(g: &Gear, teeth: Teeth, face: f64) -> (GearParticles, GearParticles3) {
@@ -76,13 +77,25 @@ fn the_end_faces_are_the_exact_planes_of_the_face_width() {
     let p3 = extrude(&p2, face, DX).unwrap();
     assert_eq!(p3.layers, 25);
     assert!((p3.layer_spacing - face / 25.0).abs() < 1e-18);
-    let zmin = p3.positions.iter().map(|q| q[2]).fold(f64::INFINITY, f64::min);
-    let zmax = p3.positions.iter().map(|q| q[2]).fold(f64::NEG_INFINITY, f64::max);
+    let zmin = p3
+        .positions
+        .iter()
+        .map(|q| q[2])
+        .fold(f64::INFINITY, f64::min);
+    let zmax = p3
+        .positions
+        .iter()
+        .map(|q| q[2])
+        .fold(f64::NEG_INFINITY, f64::max);
     assert!((zmin - p3.layer_spacing / 2.0 + face / 2.0).abs() < 1e-15);
     assert!((zmax + p3.layer_spacing / 2.0 - face / 2.0).abs() < 1e-15);
     let ends = p3.end_face.iter().filter(|&&e| e).count();
     assert_eq!(ends, 2 * p2.positions.len());
-    assert!(p3.end_face.iter().zip(&p3.on_surface).all(|(e, s)| !e || *s));
+    assert!(p3
+        .end_face
+        .iter()
+        .zip(&p3.on_surface)
+        .all(|(e, s)| !e || *s));
     let volume = p3.volume_per_particle * p3.positions.len() as f64;
     let expected = p2.volume_per_particle * p2.positions.len() as f64 * face;
     assert!((volume - expected).abs() < 1e-12 * expected);
@@ -129,7 +142,9 @@ fn a_whole_gear_surface_is_closed_but_at_the_unfitted_rim() {
         })
         .map(|t| mesh.triangle_area(t))
         .sum();
-    let total: f64 = (0..mesh.triangles.len()).map(|t| mesh.triangle_area(t)).sum();
+    let total: f64 = (0..mesh.triangles.len())
+        .map(|t| mesh.triangle_area(t))
+        .sum();
     let swept = line_length(&p2) * face;
     let area = g.outline(Teeth::All, M).unwrap().area();
     let end = 0.5 * (total - swept);
@@ -209,7 +224,10 @@ fn vertices_lie_on_the_outline_or_the_end_planes_with_outward_normals() {
         });
         let mlen = (mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]).sqrt();
         let cos = (n[0] * mean[0] + n[1] * mean[1] + n[2] * mean[2]).abs() / (len * mlen);
-        assert!(cos > 0.5, "triangle {t:?} at {cos} to its vertices' normals");
+        assert!(
+            cos > 0.5,
+            "triangle {t:?} at {cos} to its vertices' normals"
+        );
         // An end-face triangle (the swept ones join two rows of different z).
         if a[2] == b[2] && b[2] == c[2] {
             let centroid = [(a[0] + b[0] + c[0]) / 3.0, (a[1] + b[1] + c[1]) / 3.0];

@@ -243,6 +243,7 @@ fn simple_body<const D: usize>(
         particle_spacings: Vec::new(),
         velocities,
         fixed,
+        held_along_z: Vec::new(),
         surface: Vec::new(),
         contact_surface: crate::surfaces::shape_surface::<D>(&b.shape, &positions, dx),
         contact_mesh: Vec::new(),

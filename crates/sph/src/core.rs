@@ -51,6 +51,8 @@ pub struct Core<const D: usize> {
     pub(crate) contact_dt: Real,
     /// The rigid hubs on their axes ([`crate::motion`]); held particles are the particles' `fixed` flags.
     pub(crate) hubs: Vec<Hub<D>>,
+    /// The particles whose velocity along z is held at zero ([`crate::BodySetup::held_along_z`]).
+    pub(crate) held_along_z: Vec<u32>,
     pub(crate) time: Real,
     pub(crate) step: u64,
 }
@@ -108,6 +110,7 @@ impl<const D: usize> Core<D> {
             contact,
             contact_dt,
             hubs,
+            held_along_z: setup.held_along_z,
             time: 0.0,
             step: 0,
         })
@@ -260,6 +263,9 @@ impl<F: Formulation<D>, const D: usize> SphSolver<F, D> {
         let f = &self.formulation;
         let p = &mut self.core.particles;
         integrator::kick(p, dt, |i| f.acceleration(i));
+        for &i in &self.core.held_along_z {
+            p.velocity[i as usize][D - 1] = 0.0;
+        }
         for hub in &mut self.core.hubs {
             hub.kick(dt, p);
         }

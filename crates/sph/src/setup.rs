@@ -97,6 +97,10 @@ pub struct BodySetup<const D: usize> {
     pub velocities: Vec<Vector<D>>,
     /// Particles held fixed (empty: none).
     pub fixed: Vec<bool>,
+    /// Particles whose motion along z is held, free in the other two directions (3D only; empty: none; the
+    /// dynamics only, not [`crate::statics`]). Plane strain holds every particle: held end layers alone leave the
+    /// layers within a kernel support of them free to move along z, as beside a free surface.
+    pub held_along_z: Vec<bool>,
     /// Particles on the body's surface (empty: detected from the lattice, see [`detect_surface`]).
     pub surface: Vec<bool>,
     /// The body's contact surface for the surface contact ([`crate::equations::surface_contact`]; empty:
@@ -183,6 +187,8 @@ pub(crate) struct Setup<const D: usize> {
     pub spacing: Vec<Real>,
     /// Some particle's spacing differs from the settings' (a graded model): decided here, once.
     pub graded: bool,
+    /// The particles held along z (solver order).
+    pub held_along_z: Vec<u32>,
 }
 
 /// Checks the settings and bodies and builds the particles; particles are reordered by cell for memory locality
@@ -212,6 +218,7 @@ pub(crate) fn set_up<K: Kernel, const D: usize>(
         let lens = [
             ("velocities", body.velocities.len()),
             ("fixed flags", body.fixed.len()),
+            ("held-along-z flags", body.held_along_z.len()),
             ("surface flags", body.surface.len()),
             ("particle volumes", body.particle_volumes.len()),
             ("particle spacings", body.particle_spacings.len()),
@@ -226,6 +233,12 @@ pub(crate) fn set_up<K: Kernel, const D: usize>(
         }
         if let Some(hub) = &body.hub {
             check_hub(&body.name, hub, n)?;
+        }
+        if D != 3 && body.held_along_z.iter().any(|&h| h) {
+            return Err(SphError::InvalidSetup(format!(
+                "body `{}`: particles held along z in a {D}D model",
+                body.name
+            )));
         }
         let mut sizes = body.particle_volumes.iter().chain(&body.particle_spacings);
         if let Some(bad) = sizes.find(|v| !(v.is_finite() && **v > 0.0)) {
@@ -250,7 +263,7 @@ pub(crate) fn set_up<K: Kernel, const D: usize>(
                 .unwrap_or(body.particle_volume);
             let mass = m.density * volume;
             let fixed = body.fixed.get(k).copied().unwrap_or(false);
-            let v = if fixed {
+            let mut v = if fixed {
                 Vector::<D>::zeros()
             } else {
                 body.velocities
@@ -258,6 +271,9 @@ pub(crate) fn set_up<K: Kernel, const D: usize>(
                     .copied()
                     .unwrap_or_else(Vector::<D>::zeros)
             };
+            if body.held_along_z.get(k).copied().unwrap_or(false) {
+                v[D - 1] = 0.0;
+            }
             particles.push(body.positions[k], v, mass, m.density, b as u16, fixed);
         }
     }
@@ -266,8 +282,15 @@ pub(crate) fn set_up<K: Kernel, const D: usize>(
         .iter()
         .flat_map(|b| (0..b.positions.len()).map(move |k| b.surface.get(k).copied()))
         .collect();
+    let along_z: Vec<bool> = bodies
+        .iter()
+        .flat_map(|b| (0..b.positions.len()).map(move |k| b.held_along_z.get(k) == Some(&true)))
+        .collect();
     let order = CellGrid::new(&particles.position, radii.max_support::<K>()).sorted_order();
     particles.permute(&order);
+    let held_along_z: Vec<u32> = (0..order.len() as u32)
+        .filter(|&i| along_z[order[i as usize] as usize])
+        .collect();
     let given_surface: Vec<Option<bool>> =
         order.iter().map(|&k| given_surface[k as usize]).collect();
     let dx = settings.spacing;
@@ -293,6 +316,7 @@ pub(crate) fn set_up<K: Kernel, const D: usize>(
         given_surface,
         spacing,
         graded,
+        held_along_z,
     })
 }
 

@@ -88,6 +88,7 @@ fn blocks<const D: usize>(per_block: [usize; 3], dx: f64) -> Vec<BodySetup<D>> {
                 particle_spacings: Vec::new(),
                 velocities: vec![Vector::<D>::from_fn(|a, _| if a == 0 { v } else { 0.0 }); n],
                 fixed: Vec::new(),
+                held_along_z: Vec::new(),
                 surface: Vec::new(),
                 contact_surface: Vec::new(),
                 contact_mesh: Vec::new(),

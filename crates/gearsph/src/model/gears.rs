@@ -442,6 +442,7 @@ fn gear_body<const D: usize>(
         particle_spacings: graded.map_or(Vec::new(), |p| p.spacings.clone()),
         velocities,
         fixed,
+        held_along_z: Vec::new(),
         surface: particles.surface.to_vec(),
         contact_surface: particles.contact_surface,
         contact_mesh: Vec::new(),

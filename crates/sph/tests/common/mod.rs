@@ -21,6 +21,7 @@ pub fn steel_body<const D: usize>(
         particle_spacings: Vec::new(),
         velocities: vec![velocity; n],
         fixed: Vec::new(),
+        held_along_z: Vec::new(),
         surface: Vec::new(),
         contact_surface: Vec::new(),
         contact_mesh: Vec::new(),
