@@ -139,7 +139,8 @@ fn layer_z(k: usize, dz: f64, face_width: f64) -> f64 {
 /// the end planes, so that the swept surface spans the whole face width. Each end face is the constrained Delaunay
 /// triangulation of its layer's particles (those of the surface lines at their outline points) with the surface
 /// lines as edges, less the triangles outside `outline` (the placed outline of the model, which holds what the
-/// lines leave open: the root spaces, a sector's cuts, the rim or bore).
+/// lines leave open: the root spaces, a sector's cuts, the rim or bore) and the slivers along the unfitted
+/// boundaries, where the end face then ends on its outermost lattice particles.
 ///
 /// Refused: a plane model without surface lines, or fewer than 2 layers (the swept surface needs a row at each end
 /// face).
@@ -201,7 +202,7 @@ impl<'a> SurfaceBuilder<'a> {
 
     fn build(mut self, outline: &Outline) -> SurfaceMesh3 {
         self.sweep_lines();
-        let faces = end_face_triangles(self.plane, outline);
+        let faces = end_face_triangles(self.plane, outline, MAX_END_EDGE * self.plane.spacing);
         for layer in [0, self.layers - 1] {
             for t in &faces {
                 let tri = t.map(|k| self.end_vertex(layer, k));
@@ -306,10 +307,15 @@ impl HasPosition for FacePoint {
     }
 }
 
+/// Longest edge of an end face's triangles, in spacings: the lattice's diagonals (1.41) and the joints of the fitted
+/// layers to the lattice are shorter; the slivers that the triangulation lays along the staircase of lattice
+/// particles at a sector's cuts and the rim are longer, and would make the contact search reach far.
+const MAX_END_EDGE: f64 = 2.0;
+
 /// The triangles of an end face, as plane-particle indices: the constrained Delaunay triangulation of the plane
 /// model's particles (those of the surface lines at their outline points), the surface lines its constraint
-/// edges, less the triangles whose centroid lies outside `outline`.
-fn end_face_triangles(plane: &GearParticles, outline: &Outline) -> Vec<[usize; 3]> {
+/// edges, less the triangles whose centroid lies outside `outline` or with an edge longer than `longest`.
+fn end_face_triangles(plane: &GearParticles, outline: &Outline, longest: f64) -> Vec<[usize; 3]> {
     let mut at: Vec<[f64; 2]> = plane.positions.clone();
     for line in &plane.surface_lines {
         for (&k, p) in line.particles.iter().zip(&line.points) {
@@ -353,7 +359,11 @@ fn end_face_triangles(plane: &GearParticles, outline: &Outline) -> Vec<[usize; 3
             let c = tri.iter().fold([0.0, 0.0], |c, &k| {
                 [c[0] + at[k][0] / 3.0, c[1] + at[k][1] / 3.0]
             });
-            outline.contains(c).then_some(tri)
+            let short = (0..3).all(|e| {
+                let (a, b) = (at[tri[e]], at[tri[(e + 1) % 3]]);
+                (a[0] - b[0]).hypot(a[1] - b[1]) <= longest
+            });
+            (short && outline.contains(c)).then_some(tri)
         })
         .collect()
 }

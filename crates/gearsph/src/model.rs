@@ -1,6 +1,7 @@
 //! Building a model from a case: bodies as particles (gear pair from the geometry crate, simple shapes on a
 //! lattice), initial and boundary conditions, probes, and the solver settings. One validated conversion.
 
+mod faces;
 mod gears;
 
 use crate::case::scheme::GearTouch;

@@ -2,8 +2,8 @@
 //! the resolved case and the outputs all use.
 
 use super::{
-    ContactChoice, Correction, DrivenFixed, FormulationChoice, KernelChoice, Plane, ProbeFollow,
-    Scheme, StressRate,
+    ContactChoice, Correction, DrivenFixed, Faces, FormulationChoice, KernelChoice, Plane,
+    ProbeFollow, Scheme, StressRate,
 };
 
 /// A value a case key names: `CHOICES` lists every value with its name in case files.
@@ -88,6 +88,11 @@ impl CaseChoice for DrivenFixed {
     ];
 }
 
+impl CaseChoice for Faces {
+    const CHOICES: &'static [(&'static str, Self)] =
+        &[("free", Faces::Free), ("plane_strain", Faces::PlaneStrain)];
+}
+
 impl CaseChoice for ProbeFollow {
     const CHOICES: &'static [(&'static str, Self)] = &[
         ("material", ProbeFollow::Material),
@@ -118,6 +123,7 @@ mod tests {
         names_are_distinct_and_round_trip::<Correction>();
         names_are_distinct_and_round_trip::<StressRate>();
         names_are_distinct_and_round_trip::<DrivenFixed>();
+        names_are_distinct_and_round_trip::<Faces>();
         names_are_distinct_and_round_trip::<ProbeFollow>();
         assert_eq!(
             ContactChoice::allowed(),

@@ -34,6 +34,17 @@ pub enum DrivenFixed {
     Axis,
 }
 
+/// How the end faces of a 3D gear model are held (`gear_pair.faces`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Faces {
+    /// Free end faces: plane stress near them (`"free"`, default).
+    Free,
+    /// Plane strain (`"plane_strain"`): every particle of both gears is held along the axis, so that a 3D run is
+    /// the 2D plane-strain model over the face width. Holding only the end faces' particles is not plane strain
+    /// in SPH: the layers within a kernel support of a face still feel the missing neighbours beyond it.
+    PlaneStrain,
+}
+
 /// A gear's moment of inertia about its axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Inertia {
@@ -75,6 +86,9 @@ pub struct DriverSpec {
     pub speed_rpm: f64,
     /// On its axis when `torque` or `inertia` is given; `None`: a free body (the paper).
     pub axis: Option<AxisSpec>,
+    /// `crowning`: lead crowning C_beta, m, >= 0 (3D only): the flank's contact surface is relieved
+    /// parabolically along the face, from 0 at mid face to C_beta at both end faces. Default 0.
+    pub crowning: f64,
 }
 
 /// `[gear_pair] driven`: the wheel, at rest at the start.
@@ -88,6 +102,8 @@ pub struct DrivenSpec {
     pub fixed: DrivenFixed,
     /// `torque` (the load) and `inertia`, read with `fixed = "axis"`.
     pub axis: AxisSpec,
+    /// `crowning`: lead crowning C_beta, m, >= 0 (3D only), as the driver's. Default 0.
+    pub crowning: f64,
 }
 
 /// `[gear_pair]`: two involute spur gears placed in mesh (ISO 21771 quantities, ISO 53 basic rack).
@@ -100,6 +116,12 @@ pub struct GearPairSpec {
     pub pressure_angle_deg: f64,
     /// `face_width`: b, m, > 0; the 3D extrusion (2D reports per unit face width). Default 10e-3.
     pub face_width: f64,
+    /// `faces`: `"free"` | `"plane_strain"` (3D only). Default `"free"`.
+    pub faces: Faces,
+    /// `misalignment`: the mesh misalignment F_beta over the face width, m, >= 0 (3D only): the driven gear is
+    /// tilted about the normal of the plane of action, so that the gap along the line of action grows linearly
+    /// from `initial_gap` at the end face of smallest z to `initial_gap + misalignment` at the other. Default 0.
+    pub misalignment: f64,
     /// `addendum`: h_aP*, in modules, > 0. Default 1.0.
     pub addendum: f64,
     /// `dedendum`: h_fP*, in modules, > 0. Default 1.25.
@@ -140,6 +162,8 @@ impl GearPairSpec {
             module: 4e-3,
             pressure_angle_deg: 20.0,
             face_width: 10e-3,
+            faces: Faces::Free,
+            misalignment: 0.0,
             addendum: 1.0,
             dedendum: 1.25,
             root_radius: 0.38,
@@ -157,12 +181,14 @@ impl GearPairSpec {
                 profile_shift: 0.0,
                 speed_rpm: 60.0,
                 axis: None,
+                crowning: 0.0,
             },
             driven: DrivenSpec {
                 teeth: 42,
                 profile_shift: 0.0,
                 fixed: DrivenFixed::Rim,
                 axis: AxisSpec::DEFAULT,
+                crowning: 0.0,
             },
         }
     }

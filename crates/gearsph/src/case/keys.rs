@@ -46,6 +46,8 @@ pub(super) const SECTION_KEYS: &[(&str, &[&str])] = &[
             "module",
             "pressure_angle_deg",
             "face_width",
+            "faces",
+            "misalignment",
             "addendum",
             "dedendum",
             "root_radius",

@@ -35,8 +35,8 @@ mod validate;
 pub use bodies::{BodySpec, CantileverMode, FixedBox, Shape};
 pub use domain::{Dimension, Discretization, Domain, KernelChoice, Plane};
 pub use gear_pair::{
-    AxisSpec, ContactPointChoice, DrivenFixed, DrivenSpec, DriverSpec, GearPairSpec, Inertia,
-    TeethModelled,
+    AxisSpec, ContactPointChoice, DrivenFixed, DrivenSpec, DriverSpec, Faces, GearPairSpec,
+    Inertia, TeethModelled,
 };
 pub use load::{case_source, embedded_source, load_case, CaseSource};
 pub use probes::{ProbeFollow, ProbeSpec};

@@ -35,17 +35,20 @@ pub(super) fn parse(doc: &toml::Table) -> Parsed {
     let discretization = discretization(&mut p, &mut t, &paper.discretization);
     t.finish(&mut p, &|k| elsewhere("discretization", k));
 
+    let has_bodies = matches!(doc.get("body"), Some(Value::Array(a)) if !a.is_empty());
     let mut t = root.table_or_empty(&mut p, "solver");
-    let solver = solver(&mut p, &mut t, &paper.solver, domain.dimension);
-    let layers_default = solver.scheme.choices(domain.dimension).surface_layers;
+    let solver = solver(&mut p, &mut t, &paper.solver, domain.dimension, has_bodies);
+    let layers_default = solver
+        .scheme
+        .choices(domain.dimension, has_bodies)
+        .surface_layers;
     t.finish(&mut p, &|k| elsewhere("solver", k));
 
     let materials = materials(&mut p, &mut root);
 
-    let has_bodies = matches!(doc.get("body"), Some(Value::Array(a)) if !a.is_empty());
     let gear_pair = if root.has("gear_pair") || !has_bodies {
         let mut t = root.table_or_empty(&mut p, "gear_pair");
-        let g = gear_pair(&mut p, &mut t, layers_default);
+        let g = gear_pair(&mut p, &mut t, layers_default, domain.dimension);
         t.finish(&mut p, &|k| elsewhere("gear_pair", k));
         Some(g)
     } else {
@@ -185,11 +188,12 @@ fn solver(
     t: &mut TableReader,
     d: &SolverSection,
     dimension: Dimension,
+    shapes: bool,
 ) -> SolverSection {
     let end_time = t.number_or(p, "end_time", d.end_time);
     let cfl = t.number_or(p, "cfl", d.cfl);
     let scheme = t.choice(p, "scheme", Scheme::CHOICES, d.scheme);
-    let by_scheme = scheme.choices(dimension);
+    let by_scheme = scheme.choices(dimension, shapes);
     let formulation = t.choice(
         p,
         "formulation",

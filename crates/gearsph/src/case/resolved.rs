@@ -82,7 +82,7 @@ pub(super) fn write(case: &Case, header_comment: &str) -> String {
     output(&mut o, &case.output);
     materials(&mut o, &case.materials);
     if let Some(g) = &case.gear_pair {
-        gear_pair(&mut o, g);
+        gear_pair(&mut o, g, case.domain.dimension);
     }
     for b in &case.bodies {
         body(&mut o, b, dim);
@@ -249,7 +249,8 @@ fn probes(o: &mut Out, probes: &[ProbeSpec], dim: usize) {
     }
 }
 
-fn gear_pair(o: &mut Out, g: &GearPairSpec) {
+fn gear_pair(o: &mut Out, g: &GearPairSpec, dimension: Dimension) {
+    let three_d = dimension == Dimension::Three;
     o.section("[gear_pair]");
     o.key("module", number(g.module), "m");
     o.key(
@@ -258,6 +259,18 @@ fn gear_pair(o: &mut Out, g: &GearPairSpec) {
         "degrees",
     );
     o.key("face_width", number(g.face_width), "m");
+    if three_d {
+        o.key(
+            "faces",
+            string(g.faces.name()),
+            "\"free\" or \"plane_strain\" (every particle held along z)",
+        );
+        o.key(
+            "misalignment",
+            number(g.misalignment),
+            "m, F_beta: the gap's growth along the line of action across the face",
+        );
+    }
     o.key("addendum", number(g.addendum), "h_aP*, in modules");
     o.key("dedendum", number(g.dedendum), "h_fP*, in modules");
     o.key("root_radius", number(g.root_radius), "rho_fP*, in modules");
@@ -310,11 +323,12 @@ fn gear_pair(o: &mut Out, g: &GearPairSpec) {
     o.key(
         "driver",
         format!(
-            "{{ teeth = {}, profile_shift = {}, speed_rpm = {}{} }}",
+            "{{ teeth = {}, profile_shift = {}, speed_rpm = {}{}{} }}",
             dr.teeth,
             number(dr.profile_shift),
             number(dr.speed_rpm),
-            axis_keys(g.driver_axis())
+            axis_keys(g.driver_axis()),
+            crowning_key(three_d, dr.crowning)
         ),
         "",
     );
@@ -322,14 +336,23 @@ fn gear_pair(o: &mut Out, g: &GearPairSpec) {
     o.key(
         "driven",
         format!(
-            "{{ teeth = {}, profile_shift = {}, fixed = {}{} }}",
+            "{{ teeth = {}, profile_shift = {}, fixed = {}{}{} }}",
             dn.teeth,
             number(dn.profile_shift),
             string(dn.fixed.name()),
-            axis_keys(g.driven_axis())
+            axis_keys(g.driven_axis()),
+            crowning_key(three_d, dn.crowning)
         ),
         "",
     );
+}
+
+/// `, crowning = C` of a gear in 3D; nothing in 2D.
+fn crowning_key(three_d: bool, crowning: f64) -> String {
+    match three_d {
+        true => format!(", crowning = {}", number(crowning)),
+        false => String::new(),
+    }
 }
 
 /// `, torque = T, inertia = I` of a gear on its axis; nothing otherwise.

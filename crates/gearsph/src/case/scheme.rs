@@ -80,7 +80,7 @@ pub const CONTACT_ROWS: &[ContactRow] = &[
         name: "surface",
         summary: "surface-to-surface penalty contact at the bodies' exact surfaces, with Coulomb friction",
         formulations: &[FormulationChoice::TotalLagrangian],
-        three_d: false,
+        three_d: true,
         graded: true,
         friction: true,
         fitted_gears: true,
@@ -195,7 +195,8 @@ pub(super) fn combination_problems(case: &Case) -> Vec<Problem> {
             ),
         );
     }
-    if case.domain.dimension == Dimension::Three && !row.three_d {
+    let three_d = case.domain.dimension == Dimension::Three;
+    if three_d && !row.three_d {
         refuse(
             "solver.contact",
             &value,
@@ -204,6 +205,32 @@ pub(super) fn combination_problems(case: &Case) -> Vec<Problem> {
                 row.summary
             ),
         );
+    }
+    if three_d && row.fitted_gears && !case.bodies.is_empty() {
+        refuse(
+            "solver.contact",
+            &value,
+            format!(
+                "{} in 3D takes the triangulated surfaces of gear pairs; [[body]] shapes have none: use \"penalty\"",
+                row.summary
+            ),
+        );
+    }
+    if let Some(g) = &case.gear_pair {
+        for (key, c) in [
+            ("gear_pair.driver.crowning", g.driver.crowning),
+            ("gear_pair.driven.crowning", g.driven.crowning),
+        ] {
+            if c > 0.0 && !row.fitted_gears {
+                refuse(
+                    key,
+                    &super::resolved::number(c),
+                    "crowning relieves the contact surface: it needs solver.contact = \"surface\" (solver.scheme = \
+                     \"recommended\")"
+                        .into(),
+                );
+            }
+        }
     }
     if s.friction > 0.0 && !row.friction {
         refuse(

@@ -56,23 +56,24 @@ pub struct SchemeChoices {
 pub const RECOMMENDED_SURFACE_LAYERS: u32 = 2;
 
 impl Scheme {
-    /// The choices of the scheme in `dimension`.
-    pub fn choices(self, dimension: Dimension) -> SchemeChoices {
+    /// The choices of the scheme in `dimension`; `shapes`: the case has `[[body]]` shapes, which have no
+    /// triangulated surface in 3D (the recommended scheme's contact there is then the penalty contact).
+    pub fn choices(self, dimension: Dimension, shapes: bool) -> SchemeChoices {
         match (self, dimension) {
             (Scheme::Paper, _) => SchemeChoices {
                 formulation: FormulationChoice::UpdatedLagrangian,
                 contact: ContactChoice::named("kernel_radius"),
                 surface_layers: 0,
             },
-            (Scheme::Recommended, Dimension::Two) => SchemeChoices {
-                formulation: FormulationChoice::TotalLagrangian,
-                contact: ContactChoice::named("surface"),
-                surface_layers: RECOMMENDED_SURFACE_LAYERS,
-            },
-            (Scheme::Recommended, Dimension::Three) => SchemeChoices {
+            (Scheme::Recommended, Dimension::Three) if shapes => SchemeChoices {
                 formulation: FormulationChoice::TotalLagrangian,
                 contact: ContactChoice::named("penalty"),
                 surface_layers: 0,
+            },
+            (Scheme::Recommended, _) => SchemeChoices {
+                formulation: FormulationChoice::TotalLagrangian,
+                contact: ContactChoice::named("surface"),
+                surface_layers: RECOMMENDED_SURFACE_LAYERS,
             },
         }
     }

@@ -367,6 +367,18 @@ fn gear_pair(c: &mut Checker, g: &GearPairSpec) {
     c.non_negative("gear_pair.root_radius", g.root_radius, "in modules");
     c.non_negative("gear_pair.backlash", g.backlash, "m");
     c.non_negative("gear_pair.initial_gap", g.initial_gap, "m");
+    for (key, value) in [
+        ("gear_pair.misalignment", g.misalignment),
+        ("gear_pair.driver.crowning", g.driver.crowning),
+        ("gear_pair.driven.crowning", g.driven.crowning),
+    ] {
+        c.require(
+            value.is_finite() && value >= 0.0,
+            key,
+            value,
+            ">= 0 and finite (m)",
+        );
+    }
     c.positive("gear_pair.rim", g.rim, "in modules");
     c.positive("gear_pair.hold_depth", g.hold_depth, "in dx");
     c.require(

@@ -7,7 +7,7 @@ use crate::case::{
     AxisSpec, Case, ContactPointChoice, DrivenFixed, GearPairSpec, Inertia, TeethModelled,
 };
 use crate::{AppError, AppResult};
-use sph::equations::surface_contact::SurfaceChain;
+use sph::equations::surface_contact::{SurfaceChain, SurfaceMesh};
 use sph::motion::HubSetup;
 use sph::{BodySetup, ElasticMaterial, Vector};
 
@@ -102,7 +102,12 @@ pub(super) fn gear_bodies<const D: usize>(
     };
     let held = held_at_rim(gp, &p2);
     let held_count = held.iter().filter(|&&h| h).count();
-    let (mut driver, mut driven) = gear_body_pair::<D>(case, gp, mat, [&p1, &p2], held, &spin)?;
+    let outlines = pm.placed_outlines()?;
+    let (mut driver, mut driven) =
+        gear_body_pair::<D>(case, gp, mat, [&p1, &p2], &outlines, held, &spin)?;
+    if D == 3 {
+        super::faces::face_width_effects(gp, &pm.placement, &mut driver, &mut driven);
+    }
     let flank = pm.driven_flank(dx, surface_dx);
     let fillets = pm.fillets([&p1, &p2], [driver.positions.len(), driven.positions.len()]);
     // The driver's sense of rotation: +1 counter-clockwise. Its torque drives that way; the driven gear turns the
@@ -223,6 +228,28 @@ impl<'a> PairModel<'a> {
             )
             .map_err(with_key("gear_pair.driven"))?;
         Ok([p1, p2])
+    }
+
+    /// The outline of each gear's model (the teeth modelled, to the depth modelled), placement frame.
+    fn placed_outlines(&self) -> AppResult<[gear::Outline; 2]> {
+        let outline = |k: usize| -> AppResult<gear::Outline> {
+            let (g, pose, key) = match k {
+                0 => (
+                    self.pair.driver(),
+                    &self.placement.driver,
+                    "gear_pair.driver",
+                ),
+                _ => (
+                    self.pair.driven(),
+                    &self.placement.driven,
+                    "gear_pair.driven",
+                ),
+            };
+            Ok(g.outline(self.teeth, self.rims[k])
+                .map_err(with_key(key))?
+                .transformed(pose))
+        };
+        Ok([outline(0)?, outline(1)?])
     }
 
     /// Points along the driven tooth's contact flank, placement frame: through the outermost particles (half a
@@ -412,6 +439,7 @@ struct GearBodyParticles<'a, const D: usize> {
     volume: f64,
     surface: &'a [bool],
     contact_surface: Vec<SurfaceChain<D>>,
+    contact_mesh: Vec<SurfaceMesh<D>>,
     /// The plane model whose per-particle volumes and spacings the body takes (a graded model).
     graded: Option<&'a gear::GearParticles>,
 }
@@ -445,18 +473,20 @@ fn gear_body<const D: usize>(
         held_along_z: Vec::new(),
         surface: particles.surface.to_vec(),
         contact_surface: particles.contact_surface,
-        contact_mesh: Vec::new(),
+        contact_mesh: particles.contact_mesh,
         hub: None,
     }
 }
 
 /// The driver and driven bodies from their plane models `planes`: as they are in 2D (with their contact
-/// surfaces), extruded over the face width in 3D. `held`: the driven plane model's held particles.
+/// surfaces), extruded over the face width in 3D, with their triangulated contact surfaces for a contact that
+/// needs fitted gears (`outlines`: the models' placed outlines). `held`: the driven plane model's held particles.
 fn gear_body_pair<const D: usize>(
     case: &Case,
     gp: &GearPairSpec,
     mat: ElasticMaterial,
     planes: [&gear::GearParticles; 2],
+    outlines: &[gear::Outline; 2],
     held: Vec<bool>,
     spin: &Spin,
 ) -> AppResult<(BodySetup<D>, BodySetup<D>)> {
@@ -469,9 +499,20 @@ fn gear_body_pair<const D: usize>(
         ));
     }
     let dx = case.discretization.spacing;
-    let e1 = gear::extrude(p1, gp.face_width, dx).map_err(with_key("gear_pair.face_width"))?;
-    let e2 = gear::extrude(p2, gp.face_width, dx).map_err(with_key("gear_pair.face_width"))?;
-    let layers = e2.positions.len() / p2.positions.len().max(1);
+    let with_surface = case.solver.contact.row().fitted_gears;
+    let extrude = |p: &gear::GearParticles, outline: &gear::Outline| {
+        match with_surface {
+            true => gear::extrude_fitted(p, gp.face_width, dx, outline),
+            false => gear::extrude(p, gp.face_width, dx),
+        }
+        .map_err(|e| match e.name() {
+            "surface_layers" => AppError::gear("gear_pair.surface_layers", e),
+            _ => AppError::gear("gear_pair.face_width", e),
+        })
+    };
+    let e1 = extrude(p1, &outlines[0])?;
+    let e2 = extrude(p2, &outlines[1])?;
+    let layers = e2.layers;
     let held2: Vec<bool> = (0..layers).flat_map(|_| held.iter().copied()).collect();
     Ok((
         gear_body("driver", mat, solid(&e1), Some(spin), Vec::new()),
@@ -487,18 +528,41 @@ fn plane<const D: usize>(p: &gear::GearParticles, graded: bool) -> GearBodyParti
         volume: p.volume_per_particle,
         surface: &p.on_surface,
         contact_surface: gear_surface(p),
+        contact_mesh: Vec::new(),
         graded: graded.then_some(p),
     }
 }
 
-/// A 3D gear body's particles: the extruded model, without a contact surface.
+/// A 3D gear body's particles: the extruded model, with its triangulated contact surface if it has one.
 fn solid<const D: usize>(e: &gear::GearParticles3) -> GearBodyParticles<'_, D> {
     GearBodyParticles {
         positions: e.positions.iter().map(|x| vector::<D>(x)).collect(),
         volume: e.volume_per_particle,
         surface: &e.on_surface,
         contact_surface: Vec::new(),
+        contact_mesh: e.surface.iter().map(|m| contact_mesh(e, m)).collect(),
         graded: None,
+    }
+}
+
+/// The solver's contact mesh of an extruded model's surface: offsets from the particles to the vertices.
+fn contact_mesh<const D: usize>(
+    e: &gear::GearParticles3,
+    m: &gear::SurfaceMesh3,
+) -> SurfaceMesh<D> {
+    SurfaceMesh {
+        particles: m.particles.clone(),
+        offsets: m
+            .particles
+            .iter()
+            .zip(&m.points)
+            .map(|(&k, q)| {
+                let x = e.positions[k];
+                vector::<D>(&[q[0] - x[0], q[1] - x[1], q[2] - x[2]])
+            })
+            .collect(),
+        normals: m.normals.iter().map(|n| vector::<D>(n)).collect(),
+        triangles: m.triangles.clone(),
     }
 }
 

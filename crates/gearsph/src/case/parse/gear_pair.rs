@@ -3,16 +3,33 @@
 use crate::case::choices::CaseChoice;
 use crate::case::reader::{number_value, quote, Invalid, TableReader};
 use crate::case::{
-    AxisSpec, ContactPointChoice, DrivenFixed, DrivenSpec, DriverSpec, GearPairSpec, Inertia,
-    Problem, TeethModelled,
+    AxisSpec, ContactPointChoice, Dimension, DrivenFixed, DrivenSpec, DriverSpec, Faces,
+    GearPairSpec, Inertia, Problem, TeethModelled,
 };
 use toml::Value;
 
-/// `[gear_pair]`, with `layers_default` (the scheme's) for `surface_layers`.
+/// The keys of the face width's own effects, read in 3D only: `faces` and `misalignment` of `[gear_pair]`.
+const THREE_D_KEYS: [&str; 2] = ["faces", "misalignment"];
+
+/// Refuses `keys` of table `t` in a 2D case.
+fn refuse_in_2d(p: &mut Vec<Problem>, t: &TableReader, keys: &[&str], dimension: Dimension) {
+    if dimension == Dimension::Three {
+        return;
+    }
+    for key in keys.iter().filter(|k| t.has(k)) {
+        p.push(Problem::new(
+            t.key(key),
+            "applies only to 3D models (domain.dimension = 3): the face width's own effects; remove it in 2D",
+        ));
+    }
+}
+
+/// `[gear_pair]`, with `layers_default` (the scheme's) for `surface_layers`; in 2D the 3D-only keys are refused.
 pub(super) fn gear_pair(
     p: &mut Vec<Problem>,
     t: &mut TableReader,
     layers_default: u32,
+    dimension: Dimension,
 ) -> GearPairSpec {
     let d = GearPairSpec {
         surface_layers: layers_default,
@@ -23,6 +40,9 @@ pub(super) fn gear_pair(
     let module = t.number_or(p, "module", d.module);
     let pressure_angle_deg = t.number_or(p, "pressure_angle_deg", d.pressure_angle_deg);
     let face_width = t.number_or(p, "face_width", d.face_width);
+    refuse_in_2d(p, t, &THREE_D_KEYS, dimension);
+    let faces = t.choice(p, "faces", Faces::CHOICES, d.faces);
+    let misalignment = t.number_or(p, "misalignment", d.misalignment);
     let addendum = t.number_or(p, "addendum", d.addendum);
     let dedendum = t.number_or(p, "dedendum", d.dedendum);
     let root_radius = t.number_or(p, "root_radius", d.root_radius);
@@ -33,12 +53,14 @@ pub(super) fn gear_pair(
     let bore = t.number_or(p, "bore", d.bore);
     let surface_layers = surface_layers(p, t, d.surface_layers);
     let material = t.string_or(p, "material", &d.material);
-    let driver = driver(p, t, &d.driver);
-    let driven = driven(p, t, &d.driven);
+    let driver = driver(p, t, &d.driver, dimension);
+    let driven = driven(p, t, &d.driven, dimension);
     GearPairSpec {
         module,
         pressure_angle_deg,
         face_width,
+        faces,
+        misalignment,
         addendum,
         dedendum,
         root_radius,
@@ -130,13 +152,20 @@ fn surface_layers(p: &mut Vec<Problem>, t: &mut TableReader, default: u32) -> u3
 }
 
 /// `[gear_pair.driver]`: on its axis when `torque` or `inertia` is given.
-fn driver(p: &mut Vec<Problem>, t: &mut TableReader, d: &DriverSpec) -> DriverSpec {
+fn driver(
+    p: &mut Vec<Problem>,
+    t: &mut TableReader,
+    d: &DriverSpec,
+    dimension: Dimension,
+) -> DriverSpec {
     let mut dt = t.table_or_empty(p, "driver");
+    refuse_in_2d(p, &dt, &["crowning"], dimension);
     let driver = DriverSpec {
         teeth: tooth_count(p, &mut dt, d.teeth),
         profile_shift: dt.number_or(p, "profile_shift", d.profile_shift),
         speed_rpm: dt.number_or(p, "speed_rpm", d.speed_rpm),
         axis: (dt.has("torque") || dt.has("inertia")).then(|| axis(p, &mut dt)),
+        crowning: dt.number_or(p, "crowning", d.crowning),
     };
     dt.finish(p, &|k| {
         (k == "fixed").then(|| "`fixed` is a key of the driven gear".to_string())
@@ -145,13 +174,20 @@ fn driver(p: &mut Vec<Problem>, t: &mut TableReader, d: &DriverSpec) -> DriverSp
 }
 
 /// `[gear_pair.driven]`: `torque` and `inertia` are read only with `fixed = "axis"`.
-fn driven(p: &mut Vec<Problem>, t: &mut TableReader, d: &DrivenSpec) -> DrivenSpec {
+fn driven(
+    p: &mut Vec<Problem>,
+    t: &mut TableReader,
+    d: &DrivenSpec,
+    dimension: Dimension,
+) -> DrivenSpec {
     let mut dn = t.table_or_empty(p, "driven");
+    refuse_in_2d(p, &dn, &["crowning"], dimension);
     let driven = DrivenSpec {
         teeth: tooth_count(p, &mut dn, d.teeth),
         profile_shift: dn.number_or(p, "profile_shift", d.profile_shift),
         fixed: dn.choice(p, "fixed", DrivenFixed::CHOICES, d.fixed),
         axis: axis(p, &mut dn),
+        crowning: dn.number_or(p, "crowning", d.crowning),
     };
     if driven.fixed != DrivenFixed::Axis {
         for key in ["torque", "inertia"].into_iter().filter(|k| dn.has(k)) {

@@ -7,10 +7,6 @@ use super::{SurfaceContact, SurfaceContactSettings, MAX_PENETRATION};
 use crate::math::{Real, Vector};
 use crate::neighbours::CellGrid;
 
-/// Closest-point gap, in triangle sizes, below which a vertex's image point is sought (the image point of a curved
-/// master surface lies a little inside its triangles).
-const NEAR: Real = 0.1;
-
 impl<const D: usize> SurfaceContact<D> {
     /// The pass of slave vertex `v` in 3D: its gap to the nearest master triangle, its force and the reactions;
     /// also its new friction force and its penetration.
@@ -43,21 +39,30 @@ impl<const D: usize> SurfaceContact<D> {
                 ..none
             };
         }
-        // Near enough to touch: the gap to the master's image point (its linear interpolation averaged over the image
-        // of the vertex's tributary cell, with the weights that spread the reaction), so that the reactions are the
-        // gradient of the energy; between flat faces it is the distance to the closest triangle's plane.
-        if self.normal[v].dot(&n) >= 0.0 || gap >= NEAR * size || -gap > MAX_PENETRATION * size {
+        if self.normal[v].dot(&n) >= 0.0 || gap >= 0.0 || -gap > MAX_PENETRATION * size {
             return none;
         }
-        let weights = self.facet_image_weights(v, &at, grid, (-gap).max(0.0));
+        let weights = self.facet_image_weights(v, &at, grid, -gap);
         let image = |values: &[Vector<D>]| -> Vector<D> {
             weights.iter().map(|&(u, w)| values[u as usize] * w).sum()
         };
-        let gap = (y - image(&self.position)).dot(&n);
+        // Straight over a triangle, the gap to the closest point, as in 2D: the image point, averaged over the
+        // vertex's tributary cell, would lie inside a curved master surface by the cell's sag (about a^2 / (6 R),
+        // 0.5 um on a gear flank at 0.4 mm) and hold convex surfaces apart by it. Beside an edge of the master
+        // the image's gap, which ends the contact where the master's face ends.
+        let (gap, w_rel) = match at.inside {
+            true => (
+                gap,
+                self.velocity[v] - self.facet_point(&at, &self.velocity),
+            ),
+            false => (
+                (y - image(&self.position)).dot(&n),
+                self.velocity[v] - image(&self.velocity),
+            ),
+        };
         if gap >= 0.0 {
             return none;
         }
-        let w_rel = self.velocity[v] - image(&self.velocity);
         let area = self.area[v];
         let f_n = (eps * area * (-gap) - dashpot * area * w_rel.dot(&n)).max(0.0);
         let tangential = self.friction_force(v, &n, &w_rel, f_n, eps * area * dt, mu);
