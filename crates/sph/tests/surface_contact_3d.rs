@@ -263,7 +263,7 @@ fn total_energy(s: &Tl3) -> f64 {
 /// With viscosity, contact damping and friction off the contact is conservative in 3D: two boxes of spacings dx
 /// and 0.8 dx (12 x 12 x 6 and 15 x 15 x 8 spacings, equally wide) meeting face to face at 2 x 2 m/s, from first
 /// touch to after they separate, keep kinetic + strain + hourglass + contact energy within 1.5% of its initial
-/// value. Measured: 1.24% with the gap to the closest point over the triangles (0.46% with the image point
+/// value. Measured: 1.26% with the gap to the closest point (0.46% with the image point
 /// everywhere, which holds curved surfaces apart by the cells' sag; 0.12% with barycentric reactions, which fail
 /// the patch test; docs/surface-contact.md). The tolerance was 0.5% with the image point.
 #[test]

@@ -1,10 +1,10 @@
-//! The 3D contact law, one slave vertex at a time: the nearest master triangle, the gap to the master's image
-//! point along its normal, the normal penalty and dashpot force, the elastic-slip friction in the tangent plane,
+//! The 3D contact law, one slave vertex at a time: the nearest master triangle, the gap to its closest point
+//! along its normal, the normal penalty and dashpot force, the elastic-slip friction in the tangent plane,
 //! and the reactions spread over the image of the vertex's tributary cell on the master surface.
 
 use super::pass::{Contribution, PassResult};
 use super::{SurfaceContact, SurfaceContactSettings, MAX_PENETRATION};
-use crate::math::{Real, Vector};
+use crate::math::Real;
 use crate::neighbours::CellGrid;
 
 impl<const D: usize> SurfaceContact<D> {
@@ -42,27 +42,11 @@ impl<const D: usize> SurfaceContact<D> {
         if self.normal[v].dot(&n) >= 0.0 || gap >= 0.0 || -gap > MAX_PENETRATION * size {
             return none;
         }
+        // The gap to the closest point, as in 2D: the image point averaged over the vertex's tributary cell would
+        // lie inside a curved master surface by the cell's sag (about a^2 / (6 R), 0.5 um on a gear flank at
+        // 0.4 mm) and hold convex surfaces apart by it. The reactions are spread over that image.
         let weights = self.facet_image_weights(v, &at, grid, -gap);
-        let image = |values: &[Vector<D>]| -> Vector<D> {
-            weights.iter().map(|&(u, w)| values[u as usize] * w).sum()
-        };
-        // Straight over a triangle, the gap to the closest point, as in 2D: the image point, averaged over the
-        // vertex's tributary cell, would lie inside a curved master surface by the cell's sag (about a^2 / (6 R),
-        // 0.5 um on a gear flank at 0.4 mm) and hold convex surfaces apart by it. Beside an edge of the master
-        // the image's gap, which ends the contact where the master's face ends.
-        let (gap, w_rel) = match at.inside {
-            true => (
-                gap,
-                self.velocity[v] - self.facet_point(&at, &self.velocity),
-            ),
-            false => (
-                (y - image(&self.position)).dot(&n),
-                self.velocity[v] - image(&self.velocity),
-            ),
-        };
-        if gap >= 0.0 {
-            return none;
-        }
+        let w_rel = self.velocity[v] - self.facet_point(&at, &self.velocity);
         let area = self.area[v];
         let f_n = (eps * area * (-gap) - dashpot * area * w_rel.dot(&n)).max(0.0);
         let tangential = self.friction_force(v, &n, &w_rel, f_n, eps * area * dt, mu);

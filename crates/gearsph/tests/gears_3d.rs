@@ -1,0 +1,156 @@
+//! The gear pair in 3D at its exact surfaces (the recommended scheme: total-Lagrangian SPH, the surface contact on
+//! the triangulated gear surfaces): contact onset, linearity in speed, and the face-width keys' bad input.
+
+mod common;
+
+use common::{run_lib, temp_dir};
+use gearsph::case::Case;
+use gearsph::run::{run_case, RunOptions, RunResult};
+
+/// The paper's pair in 3D at 0.4 mm over a 1.6 mm face (4 layers), with `overrides`.
+fn run(name: &str, overrides: &[&str]) -> RunResult {
+    let mut o: Vec<String> = [
+        "domain.dimension=3",
+        "discretization.spacing=0.4e-3",
+        "gear_pair.face_width=1.6e-3",
+        "output.profile_times=[]",
+        "output.snapshot_interval=1.0",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    o.extend(overrides.iter().map(|s| s.to_string()));
+    let case = Case::from_toml("", name, &o).unwrap();
+    let dir = temp_dir("gears3d", name);
+    let r = run_case(&case, &RunOptions::new(&dir)).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    r
+}
+
+fn column(r: &RunResult, name: &str) -> Vec<f64> {
+    r.history.column(name).unwrap()
+}
+
+/// With `initial_gap = 2 um` at 240 rpm the flanks first touch when the driver has closed the gap along the line
+/// of action, g / (omega r_b1) = 2.02 us: the first history row with a contact force lies within 0.1 us of it.
+#[test]
+fn contact_in_3d_begins_when_the_gap_closes() {
+    let gap = 2e-6;
+    let t_close = common::paper_gap_closing_time(gap, 240.0);
+    let r = run(
+        "onset",
+        &[
+            "gear_pair.driver.speed_rpm=240",
+            &format!("gear_pair.initial_gap={gap}"),
+            &format!("solver.end_time={}", t_close + 0.4e-6),
+            "output.history_interval=10e-9",
+        ],
+    );
+    let (t, f) = (column(&r, "time_s"), column(&r, "contact_force_n"));
+    let first = t
+        .iter()
+        .zip(&f)
+        .find(|(_, &f)| f > 0.0)
+        .map(|(&t, _)| t)
+        .expect("the flanks never touched");
+    println!(
+        "3D contact onset at {:.4} us, gap closing time {:.4} us ({:+.4} us)",
+        first * 1e6,
+        t_close * 1e6,
+        (first - t_close) * 1e6
+    );
+    assert!((first - t_close).abs() < 0.1e-6, "{first} vs {t_close}");
+}
+
+/// Linear elasticity with a contact that is exact at the surfaces: at 60 rpm every history row of the contact
+/// force and of the driven gear's root stress is a quarter of the 240 rpm run's, within 2% (rows above 2% and 5% of
+/// their peaks), over 0-5 us.
+#[test]
+fn the_3d_response_scales_with_the_speed_row_by_row() {
+    let common = ["solver.end_time=5e-6"];
+    let fast = run("240rpm", &[common[0], "gear_pair.driver.speed_rpm=240"]);
+    let slow = run("60rpm", &[common[0], "gear_pair.driver.speed_rpm=60"]);
+    for (name, floor) in [("contact_force_n", 0.02), ("driven.root_stress_pa", 0.05)] {
+        let (a, b) = (column(&fast, name), column(&slow, name));
+        assert_eq!(a.len(), b.len());
+        let peak = a.iter().cloned().fold(0.0, f64::max);
+        let (mut worst, mut rows) = (0.0f64, 0);
+        for (x, y) in a.iter().zip(&b) {
+            if *x > floor * peak {
+                rows += 1;
+                worst = worst.max((4.0 * y / x - 1.0).abs());
+            }
+        }
+        println!(
+            "{name}: 60 rpm x 4 against 240 rpm over {rows} rows: largest deviation {:.3}%",
+            100.0 * worst
+        );
+        assert!(rows > 10 && worst < 0.02, "{name}: {worst}");
+    }
+}
+
+/// The face width's own keys: malformed values and 3D-only keys in a 2D case exit with code 2, naming the key,
+/// and nothing is written.
+#[test]
+fn face_width_keys_in_bad_form_are_refused_naming_the_key() {
+    let out = temp_dir("gears3d", "refused");
+    let three_d = "domain.dimension=3";
+    for (sets, key) in [
+        (
+            vec![three_d, "gear_pair.misalignment=-1e-6"],
+            "gear_pair.misalignment",
+        ),
+        (
+            vec![three_d, "gear_pair.misalignment=inf"],
+            "gear_pair.misalignment",
+        ),
+        (
+            vec![three_d, "gear_pair.driver.crowning=-2e-6"],
+            "gear_pair.driver.crowning",
+        ),
+        (
+            vec![three_d, "gear_pair.driven.crowning=nan"],
+            "gear_pair.driven.crowning",
+        ),
+        (
+            vec![three_d, "gear_pair.faces=\"clamped\""],
+            "gear_pair.faces",
+        ),
+        (
+            vec![
+                three_d,
+                "solver.contact=\"penalty\"",
+                "gear_pair.driven.crowning=5e-6",
+            ],
+            "gear_pair.driven.crowning",
+        ),
+        (vec!["gear_pair.faces=\"plane_strain\""], "gear_pair.faces"),
+        (vec!["gear_pair.misalignment=0"], "gear_pair.misalignment"),
+        (
+            vec!["gear_pair.driver.crowning=1e-6"],
+            "gear_pair.driver.crowning",
+        ),
+    ] {
+        let case = Case::from_toml(
+            "",
+            "refused",
+            &sets.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
+        );
+        let message = case.expect_err(&format!("{sets:?} accepted")).to_string();
+        assert!(message.contains(key), "{sets:?}: {message}");
+        let mut args = vec!["run", "--out", out.to_str().unwrap()];
+        for s in &sets {
+            args.extend(["--set", s]);
+        }
+        assert_eq!(run_lib(&args), 2, "{sets:?}");
+    }
+    assert!(!out.exists(), "nothing is written for bad input");
+    // Accepted in 3D.
+    let ok = [
+        three_d,
+        "gear_pair.faces=\"plane_strain\"",
+        "gear_pair.misalignment=20e-6",
+        "gear_pair.driver.crowning=5e-6",
+    ];
+    assert!(Case::from_toml("", "ok", &ok.map(String::from)).is_ok());
+}
