@@ -8,6 +8,7 @@ pub mod checkpoint;
 pub mod cli;
 pub mod commands;
 pub mod error;
+pub mod face_load;
 pub mod failure;
 pub mod field_frame;
 pub mod figures;

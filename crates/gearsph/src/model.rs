@@ -15,7 +15,7 @@ use sph::{BodySetup, Contact, ElasticMaterial, SolverSettings, Vector};
 
 use gears::gear_bodies;
 pub(crate) use gears::rim_depth_of;
-pub use gears::{gear_pair, GearHub, GearModel};
+pub use gears::{gear_pair, FaceSlices, GearHub, GearModel};
 
 /// A probe of a model: where it is and what it follows (`[[probe]]`).
 #[derive(Debug, Clone, PartialEq)]

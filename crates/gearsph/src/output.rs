@@ -13,6 +13,11 @@ pub fn profile_file_name(t: f64) -> String {
     format!("profile_{}us.csv", format_us(t))
 }
 
+/// The face-load table of a 3D gear run at profile time `t`: `face_load_<t>us.csv`.
+pub fn face_load_file_name(t: f64) -> String {
+    format!("face_load_{}us.csv", format_us(t))
+}
+
 /// A time in microseconds for file names: `10`, `2.5`.
 pub fn format_us(t: f64) -> String {
     let us = (t * 1e6 * 1000.0).round() / 1000.0;

@@ -3,6 +3,7 @@
 //! state that checkpoints save ([`RunState`]), and what a run produced ([`RunResult`]). The run loop feeds it;
 //! outputs and reports read it.
 
+use crate::face_load::{contact_centroid_z, FaceLoad};
 pub use crate::field_frame::FieldFrame;
 use crate::gear_stress::{root_stress, GEAR_NAMES};
 use crate::model::{GearModel, Model};
@@ -26,6 +27,8 @@ pub struct Profile {
     pub sampled_time: f64,
     /// Columns `radius_m, arc_length_m, von_mises_pa, sigma_xx_pa, sigma_normal_pa, sigma_tangential_pa`.
     pub table: Table,
+    /// The load along the face at that time (3D gear pairs with the surface contact).
+    pub face_load: Option<FaceLoad>,
 }
 
 /// What a run produced, for callers that post-process several runs (`reproduce`).
@@ -142,6 +145,9 @@ pub(crate) fn history_columns(
         }
         if has_transmission_error(gm) {
             c.push("transmission_error_m".to_string());
+        }
+        if gm.face.is_some() {
+            c.push("contact_centroid_z_m".to_string());
         }
     }
     c
@@ -268,6 +274,9 @@ impl<const D: usize> Recorder<D> {
         row.extend(fillets.iter().map(|f| root_stress(solver, f)));
         if let Some(gm) = gear {
             hub_row(solver, gm, &mut row);
+            if gm.face.is_some() {
+                row.push(contact_centroid_z(solver));
+            }
         }
         for b in &stats {
             if b.max_von_mises > self.peak.value {
@@ -399,6 +408,7 @@ impl<const D: usize> Recorder<D> {
             time: requested,
             sampled_time: solver.time(),
             table,
+            face_load: gear.face.and_then(|face| FaceLoad::of(solver, gear, face)),
         });
     }
 }

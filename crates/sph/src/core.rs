@@ -465,6 +465,9 @@ impl<F: Formulation<D>, const D: usize> Simulation<D> for SphSolver<F, D> {
     fn contact_separates_bodies(&self) -> bool {
         self.core.contact.separates_bodies()
     }
+    fn contact_surfaces(&self) -> Option<&crate::equations::surface_contact::SurfaceContact<D>> {
+        self.core.contact.surfaces()
+    }
     fn hubs(&self) -> &[Hub<D>] {
         SphSolver::hubs(self)
     }

@@ -53,4 +53,6 @@ pub trait Simulation<const D: usize> {
     fn contact_separates_bodies(&self) -> bool;
     /// The rigid hubs on their axes ([`crate::motion`]).
     fn hubs(&self) -> &[crate::motion::Hub<D>];
+    /// The surface contact's surfaces and their last forces; `None` for the contacts between particles.
+    fn contact_surfaces(&self) -> Option<&crate::equations::surface_contact::SurfaceContact<D>>;
 }

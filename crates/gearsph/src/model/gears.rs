@@ -29,6 +29,17 @@ pub struct GearModel {
     pub fillets: [Vec<usize>; 2],
     /// Each gear's hub on its axis (driver, driven), if it is on one.
     pub hubs: [Option<GearHub>; 2],
+    /// The face width and its layers in 3D (`None` in 2D).
+    pub face: Option<FaceSlices>,
+}
+
+/// The face width of a 3D gear pair and the layers across it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FaceSlices {
+    /// Face width, m.
+    pub width: f64,
+    /// Particle layers across it.
+    pub layers: usize,
 }
 
 /// What the outputs need of a gear on its axis.
@@ -140,6 +151,10 @@ pub(super) fn gear_bodies<const D: usize>(
         held_particles: held_count,
         fillets,
         hubs,
+        face: (D == 3).then(|| FaceSlices {
+            width: gp.face_width,
+            layers: driven.positions.len() / p2.positions.len().max(1),
+        }),
     };
     Ok((driver, driven, gm))
 }

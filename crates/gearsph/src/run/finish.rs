@@ -4,7 +4,7 @@
 use super::state::Run;
 use super::stepping::Outcome;
 use super::RunSolver;
-use crate::output::{profile_file_name, write_atomic, CHECKPOINT_FILE};
+use crate::output::{face_load_file_name, profile_file_name, write_atomic, CHECKPOINT_FILE};
 use crate::provenance::write_case_toml;
 use crate::record::RunResult;
 use crate::{AppError, AppResult};
@@ -84,6 +84,12 @@ impl<S: RunSolver<D>, const D: usize> Run<'_, S, D> {
                 &dir.join(profile_file_name(p.time)),
                 p.table.to_csv().as_bytes(),
             )?;
+            if let Some(f) = &p.face_load {
+                write_atomic(
+                    &dir.join(face_load_file_name(p.time)),
+                    f.table().to_csv().as_bytes(),
+                )?;
+            }
         }
         Ok(())
     }

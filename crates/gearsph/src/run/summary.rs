@@ -6,7 +6,7 @@ use super::stepping::Outcome;
 use super::{contact_name, RunSolver};
 use crate::gear_stress::{contact_curvature, GEAR_NAMES};
 use crate::model::GearModel;
-use crate::output::{profile_file_name, CHECKPOINT_FILE};
+use crate::output::{face_load_file_name, profile_file_name, CHECKPOINT_FILE};
 use crate::provenance::{unix_seconds, utc_string, Provenance};
 use crate::record::pad3;
 use serde_json::json;
@@ -118,8 +118,14 @@ impl<S: RunSolver<D>, const D: usize> Run<'_, S, D> {
                 let vm = p.table.column("von_mises_pa").unwrap_or_default();
                 let r = p.table.column("radius_m").unwrap_or_default();
                 let (k, max) = vm.iter().enumerate().fold((0, 0.0), |acc, (k, &v)| if v > acc.1 { (k, v) } else { acc });
-                json!({"time_s": p.time, "sampled_time_s": p.sampled_time, "max_von_mises_pa": max, "max_radius_m": r.get(k).copied().unwrap_or(f64::NAN),
-                       "file": profile_file_name(p.time)})
+                let mut entry = json!({"time_s": p.time, "sampled_time_s": p.sampled_time, "max_von_mises_pa": max, "max_radius_m": r.get(k).copied().unwrap_or(f64::NAN),
+                       "file": profile_file_name(p.time)});
+                if let Some(f) = &p.face_load {
+                    entry["face_load_factor"] = f.factor().into();
+                    entry["face_load_centroid_z_m"] = f.centroid_z().into();
+                    entry["face_load_file"] = face_load_file_name(p.time).into();
+                }
+                entry
             })
             .collect::<Vec<_>>()
             .into();

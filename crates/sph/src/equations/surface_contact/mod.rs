@@ -260,6 +260,12 @@ impl<const D: usize> SurfaceContact<D> {
         self.particle.is_empty()
     }
 
+    /// The contact force on each vertex from the last evaluation (its passes as slave and its share of the
+    /// reactions as master), N (N/m in 2D).
+    pub fn forces(&self) -> &[Vector<D>] {
+        &self.force
+    }
+
     /// The particles carrying vertex `v` and their weights.
     fn carriers_of(&self, v: usize) -> &[(u32, Real)] {
         &self.carriers[self.carrier_start[v] as usize..self.carrier_start[v + 1] as usize]

@@ -1,0 +1,146 @@
+//! The load along the face width of a 3D gear pair, from the surface contact's vertex forces on the driven gear:
+//! the line load of each slice one layer wide, the force-weighted radius of the contact in it, the face load
+//! factor (ISO 6336-1's K_H-beta: the largest over the mean line load) and the force-weighted axial position of
+//! the contact.
+
+use crate::model::{FaceSlices, GearModel};
+use crate::output::Table;
+use sph::{Simulation, Vector};
+
+/// The driven gear's body index.
+const DRIVEN: u16 = 1;
+
+/// The contact on the driven gear along the face.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FaceLoad {
+    /// Mid-slice axial position of each slice, m.
+    pub z: Vec<f64>,
+    /// Contact force on the slice over its width, N/m.
+    pub line_load: Vec<f64>,
+    /// Force-weighted distance of the slice's contact from the driven gear's axis, m (NaN without contact).
+    pub radius: Vec<f64>,
+}
+
+impl FaceLoad {
+    /// The face load of the last evaluation, `None` without a surface contact.
+    pub fn of<const D: usize>(
+        solver: &impl Simulation<D>,
+        gear: &GearModel,
+        face: FaceSlices,
+    ) -> Option<FaceLoad> {
+        let surfaces = solver.contact_surfaces()?;
+        let n = face.layers.max(1);
+        let dz = face.width / n as f64;
+        let centre = gear.placement.driven.centre;
+        let mut force = vec![Vector::<D>::zeros(); n];
+        let mut weight = vec![0.0; n];
+        let mut moment = vec![0.0; n];
+        for (v, f) in surfaces.forces().iter().enumerate() {
+            if surfaces.bodies()[v] != DRIVEN || *f == Vector::<D>::zeros() {
+                continue;
+            }
+            let y = surfaces.positions()[v];
+            let k = (((y[D - 1] + 0.5 * face.width) / dz).floor().max(0.0) as usize).min(n - 1);
+            let m = f.norm();
+            force[k] += *f;
+            weight[k] += m;
+            moment[k] += m * (y[0] - centre[0]).hypot(y[1] - centre[1]);
+        }
+        Some(FaceLoad {
+            z: (0..n)
+                .map(|k| (k as f64 + 0.5) * dz - 0.5 * face.width)
+                .collect(),
+            line_load: force.iter().map(|f| f.norm() / dz).collect(),
+            radius: (0..n)
+                .map(|k| match weight[k] > 0.0 {
+                    true => moment[k] / weight[k],
+                    false => f64::NAN,
+                })
+                .collect(),
+        })
+    }
+
+    /// The largest over the mean line load (1 for a uniform load; NaN without load).
+    pub fn factor(&self) -> f64 {
+        let mean = self.line_load.iter().sum::<f64>() / self.line_load.len() as f64;
+        let max = self.line_load.iter().cloned().fold(0.0, f64::max);
+        match mean > 0.0 {
+            true => max / mean,
+            false => f64::NAN,
+        }
+    }
+
+    /// The line-load-weighted axial position of the contact, m (NaN without load).
+    pub fn centroid_z(&self) -> f64 {
+        let total: f64 = self.line_load.iter().sum();
+        match total > 0.0 {
+            true => {
+                self.z
+                    .iter()
+                    .zip(&self.line_load)
+                    .map(|(z, w)| z * w)
+                    .sum::<f64>()
+                    / total
+            }
+            false => f64::NAN,
+        }
+    }
+
+    /// `face_load_<t>us.csv`: `z_m, line_load_n_per_m, contact_radius_driven_m`.
+    pub fn table(&self) -> Table {
+        let mut t = Table::new(
+            ["z_m", "line_load_n_per_m", "contact_radius_driven_m"]
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
+        );
+        for k in 0..self.z.len() {
+            t.rows
+                .push(vec![self.z[k], self.line_load[k], self.radius[k]]);
+        }
+        t
+    }
+}
+
+/// The force-weighted axial position of the contact on the driven gear, m: over its vertex forces (not binned),
+/// NaN without contact or without a surface contact.
+pub fn contact_centroid_z<const D: usize>(solver: &impl Simulation<D>) -> f64 {
+    let Some(surfaces) = solver.contact_surfaces() else {
+        return f64::NAN;
+    };
+    let (mut w, mut wz) = (0.0, 0.0);
+    for (v, f) in surfaces.forces().iter().enumerate() {
+        if surfaces.bodies()[v] == DRIVEN {
+            let m = f.norm();
+            w += m;
+            wz += m * surfaces.positions()[v][D - 1];
+        }
+    }
+    match w > 0.0 {
+        true => wz / w,
+        false => f64::NAN,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::FaceLoad;
+
+    #[test]
+    fn factor_and_centroid_of_a_linear_load() {
+        // Line load rising linearly across four slices of a 4 mm face: 1, 2, 3, 4 -> mean 2.5, largest 4.
+        let f = FaceLoad {
+            z: vec![-1.5e-3, -0.5e-3, 0.5e-3, 1.5e-3],
+            line_load: vec![1.0, 2.0, 3.0, 4.0],
+            radius: vec![f64::NAN; 4],
+        };
+        assert!((f.factor() - 1.6).abs() < 1e-15);
+        // (-1.5 + -1 + 1.5 + 6) / 10 mm = 0.5 mm.
+        assert!((f.centroid_z() - 0.5e-3).abs() < 1e-15);
+        let uniform = FaceLoad {
+            line_load: vec![2.0; 4],
+            ..f.clone()
+        };
+        assert!((uniform.factor() - 1.0).abs() < 1e-15 && uniform.centroid_z().abs() < 1e-15);
+    }
+}
