@@ -46,8 +46,11 @@ pub struct SurfaceMesh3 {
     pub points: Vec<[f64; 3]>,
     /// Outward unit normal at each vertex.
     pub normals: Vec<[f64; 3]>,
-    /// The triangles, as indices into the vertices.
+    /// The triangles, as indices into the vertices: first the swept surface's (flanks, fillets, tip, root land),
+    /// then the end faces'.
     pub triangles: Vec<[usize; 3]>,
+    /// How many of the triangles are the swept surface's.
+    pub swept_triangles: usize,
 }
 
 impl SurfaceMesh3 {
@@ -127,6 +130,15 @@ pub fn extrude(
     Ok(out)
 }
 
+/// z of the row of surface vertices of layer `k` of `layers` across `face_width` ([`extrude_fitted`]): evenly
+/// spaced from -face_width / 2 to face_width / 2.
+pub fn row_z(k: usize, layers: usize, face_width: f64) -> f64 {
+    if k + 1 == layers {
+        return 0.5 * face_width;
+    }
+    -0.5 * face_width + k as f64 * face_width / (layers - 1) as f64
+}
+
 /// z of layer `k` of spacing `dz` across `face_width`.
 fn layer_z(k: usize, dz: f64, face_width: f64) -> f64 {
     (k as f64 + 0.5) * dz - 0.5 * face_width
@@ -135,8 +147,8 @@ fn layer_z(k: usize, dz: f64, face_width: f64) -> f64 {
 /// [`extrude`] of a surface-fitted plane model, with its contact surface ([`GearParticles3::surface`]).
 ///
 /// The surface lines of the plane model are swept across the face width: one row of vertices per layer, beside
-/// that layer's particle of the outermost fitted layer, except that the rows of the first and last layers lie on
-/// the end planes, so that the swept surface spans the whole face width. Each end face is the constrained Delaunay
+/// that layer's particle of the outermost fitted layer, the rows evenly spaced from one end plane to the other
+/// ([`row_z`]), so that the swept surface spans the whole face width. Each end face is the constrained Delaunay
 /// triangulation of its layer's particles (those of the surface lines at their outline points) with the surface
 /// lines as edges, less the triangles outside `outline` (the placed outline of the model, which holds what the
 /// lines leave open: the root spaces, a sector's cuts, the rim or bore) and the slivers along the unfitted
@@ -176,7 +188,6 @@ pub fn extrude_fitted(
 struct SurfaceBuilder<'a> {
     plane: &'a GearParticles,
     layers: usize,
-    dz: f64,
     half_width: f64,
     mesh: SurfaceMesh3,
     /// The vertex of each (layer, plane particle), where it has one.
@@ -188,13 +199,13 @@ impl<'a> SurfaceBuilder<'a> {
         SurfaceBuilder {
             plane,
             layers: solid.layers,
-            dz: solid.layer_spacing,
             half_width: 0.5 * face_width,
             mesh: SurfaceMesh3 {
                 particles: Vec::new(),
                 points: Vec::new(),
                 normals: Vec::new(),
                 triangles: Vec::new(),
+                swept_triangles: 0,
             },
             vertex: HashMap::new(),
         }
@@ -202,6 +213,7 @@ impl<'a> SurfaceBuilder<'a> {
 
     fn build(mut self, outline: &Outline) -> SurfaceMesh3 {
         self.sweep_lines();
+        self.mesh.swept_triangles = self.mesh.triangles.len();
         let faces = end_face_triangles(self.plane, outline, MAX_END_EDGE * self.plane.spacing);
         for layer in [0, self.layers - 1] {
             for t in &faces {
@@ -212,15 +224,11 @@ impl<'a> SurfaceBuilder<'a> {
         self.mesh
     }
 
-    /// z of the row of vertices beside `layer`: the end planes for the first and last layers.
+    /// z of the row of vertices beside `layer`: the rows are evenly spaced from one end plane to the other, so
+    /// that every row but the two at the end faces has the same tributary width b / (n - 1) (within half a layer
+    /// spacing of its particle).
     fn row_z(&self, layer: usize) -> f64 {
-        if layer == 0 {
-            -self.half_width
-        } else if layer + 1 == self.layers {
-            self.half_width
-        } else {
-            layer_z(layer, self.dz, 2.0 * self.half_width)
-        }
+        row_z(layer, self.layers, 2.0 * self.half_width)
     }
 
     fn push_vertex(&mut self, layer: usize, k: usize, point: [f64; 3], normal: [f64; 3]) -> usize {

@@ -132,6 +132,15 @@ fn a_whole_gear_surface_is_closed_but_at_the_unfitted_rim() {
         }
     }
     assert!(open > 0);
+    // The swept surface's triangles come first; the rest are the end faces', all on the end planes.
+    for t in &mesh.triangles[mesh.swept_triangles..] {
+        assert!(t
+            .iter()
+            .all(|&v| (mesh.points[v][2].abs() - 0.5 * face).abs() < 1e-15));
+    }
+    for t in &mesh.triangles[..mesh.swept_triangles] {
+        assert!(t.iter().any(|&v| mesh.points[v][2].abs() < 0.5 * face));
+    }
     // The swept surface is the outline's length times the face width; each end face the outline's area less the
     // strip between the rim circle and its lattice particles (at most a spacing deep).
     let side: f64 = (0..mesh.triangles.len())
@@ -183,11 +192,16 @@ fn vertices_lie_on_the_outline_or_the_end_planes_with_outward_normals() {
         match on_line.get(&k) {
             Some(&(p, n)) => {
                 assert_eq!([q[0], q[1]], p);
+                // Rows evenly spaced across the face, within half a layer of their particles.
+                let row = -0.5 * face + layer as f64 * face / (p3.layers - 1) as f64;
+                assert!(
+                    (q[2] - row).abs() < 1e-15
+                        && (q[2] - x[2]).abs() <= 0.5 * p3.layer_spacing + 1e-15
+                );
                 if end {
                     assert_eq!(q[2].abs(), 0.5 * face);
                     assert!((nv[2].abs() - 0.5f64.sqrt()).abs() < 1e-12);
                 } else {
-                    assert_eq!(q[2], x[2]);
                     assert_eq!([nv[0], nv[1], nv[2]], [n[0], n[1], 0.0]);
                 }
             }

@@ -1,5 +1,5 @@
 //! The load along the face width of a 3D gear pair, from the surface contact's vertex forces on the driven gear:
-//! the line load of each slice one layer wide, the force-weighted radius of the contact in it, the face load
+//! the line load of each slice (the tributary strip of a row of surface vertices, about a layer wide), the force-weighted radius of the contact in it, the face load
 //! factor (ISO 6336-1's K_H-beta: the largest over the mean line load) and the force-weighted axial position of
 //! the contact.
 
@@ -17,6 +17,8 @@ pub struct FaceLoad {
     pub z: Vec<f64>,
     /// Contact force on the slice over its width, N/m.
     pub line_load: Vec<f64>,
+    /// Width of each slice, m.
+    pub width: Vec<f64>,
     /// Force-weighted distance of the slice's contact from the driven gear's axis, m (NaN without contact).
     pub radius: Vec<f64>,
 }
@@ -29,8 +31,10 @@ impl FaceLoad {
         face: FaceSlices,
     ) -> Option<FaceLoad> {
         let surfaces = solver.contact_surfaces()?;
-        let n = face.layers.max(1);
-        let dz = face.width / n as f64;
+        // One slice per row of surface vertices (gear::row_z), as wide as the row's tributary strip: b / (n - 1),
+        // half that at the end faces.
+        let n = face.layers.max(2);
+        let pitch = face.width / (n - 1) as f64;
         let centre = gear.placement.driven.centre;
         let mut force = vec![Vector::<D>::zeros(); n];
         let mut weight = vec![0.0; n];
@@ -40,17 +44,20 @@ impl FaceLoad {
                 continue;
             }
             let y = surfaces.positions()[v];
-            let k = (((y[D - 1] + 0.5 * face.width) / dz).floor().max(0.0) as usize).min(n - 1);
+            let k = (((y[D - 1] + 0.5 * face.width) / pitch).round().max(0.0) as usize).min(n - 1);
             let m = f.norm();
             force[k] += *f;
             weight[k] += m;
             moment[k] += m * (y[0] - centre[0]).hypot(y[1] - centre[1]);
         }
+        let width = |k: usize| match k == 0 || k + 1 == n {
+            true => 0.5 * pitch,
+            false => pitch,
+        };
         Some(FaceLoad {
-            z: (0..n)
-                .map(|k| (k as f64 + 0.5) * dz - 0.5 * face.width)
-                .collect(),
-            line_load: force.iter().map(|f| f.norm() / dz).collect(),
+            z: (0..n).map(|k| gear::row_z(k, n, face.width)).collect(),
+            line_load: (0..n).map(|k| force[k].norm() / width(k)).collect(),
+            width: (0..n).map(width).collect(),
             radius: (0..n)
                 .map(|k| match weight[k] > 0.0 {
                     true => moment[k] / weight[k],
@@ -62,7 +69,7 @@ impl FaceLoad {
 
     /// The largest over the mean line load (1 for a uniform load; NaN without load).
     pub fn factor(&self) -> f64 {
-        let mean = self.line_load.iter().sum::<f64>() / self.line_load.len() as f64;
+        let mean = self.total() / self.width.iter().sum::<f64>();
         let max = self.line_load.iter().cloned().fold(0.0, f64::max);
         match mean > 0.0 {
             true => max / mean,
@@ -70,15 +77,22 @@ impl FaceLoad {
         }
     }
 
-    /// The line-load-weighted axial position of the contact, m (NaN without load).
+    /// The contact force on the driven gear, the sum of the slices', N.
+    pub fn total(&self) -> f64 {
+        self.line_load
+            .iter()
+            .zip(&self.width)
+            .map(|(w, b)| w * b)
+            .sum()
+    }
+
+    /// The force-weighted axial position of the contact, m (NaN without load).
     pub fn centroid_z(&self) -> f64 {
-        let total: f64 = self.line_load.iter().sum();
+        let total = self.total();
         match total > 0.0 {
             true => {
-                self.z
-                    .iter()
-                    .zip(&self.line_load)
-                    .map(|(z, w)| z * w)
+                (0..self.z.len())
+                    .map(|k| self.z[k] * self.line_load[k] * self.width[k])
                     .sum::<f64>()
                     / total
             }
@@ -128,19 +142,23 @@ mod tests {
 
     #[test]
     fn factor_and_centroid_of_a_linear_load() {
-        // Line load rising linearly across four slices of a 4 mm face: 1, 2, 3, 4 -> mean 2.5, largest 4.
+        // Line load rising linearly across four slices of a 4 mm face, 1 mm wide: 1, 2, 3, 4 -> mean 2.5, largest 4.
         let f = FaceLoad {
             z: vec![-1.5e-3, -0.5e-3, 0.5e-3, 1.5e-3],
             line_load: vec![1.0, 2.0, 3.0, 4.0],
+            width: vec![1e-3; 4],
             radius: vec![f64::NAN; 4],
         };
-        assert!((f.factor() - 1.6).abs() < 1e-15);
+        assert!((f.factor() - 1.6).abs() < 1e-12);
         // (-1.5 + -1 + 1.5 + 6) / 10 mm = 0.5 mm.
         assert!((f.centroid_z() - 0.5e-3).abs() < 1e-15);
+        // Uniform over slices of unequal width (half-width end slices): factor 1, centroid in the middle.
         let uniform = FaceLoad {
+            z: vec![-1.5e-3, -0.75e-3, 0.75e-3, 1.5e-3],
             line_load: vec![2.0; 4],
+            width: vec![0.75e-3, 1.5e-3, 1.5e-3, 0.75e-3],
             ..f.clone()
         };
-        assert!((uniform.factor() - 1.0).abs() < 1e-15 && uniform.centroid_z().abs() < 1e-15);
+        assert!((uniform.factor() - 1.0).abs() < 1e-12 && uniform.centroid_z().abs() < 1e-15);
     }
 }

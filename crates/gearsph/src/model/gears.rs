@@ -560,24 +560,41 @@ fn solid<const D: usize>(e: &gear::GearParticles3) -> GearBodyParticles<'_, D> {
     }
 }
 
-/// The solver's contact mesh of an extruded model's surface: offsets from the particles to the vertices.
+/// The solver's contact mesh of an extruded model: its swept surface (the flanks, fillets, tip and root land),
+/// open at the end faces, with the outline's own normals at the end rows. The end faces never touch the other
+/// gear; with them in the contact, a flank vertex at an end face would find the end face's triangle under it as
+/// its closest and touch nothing.
 fn contact_mesh<const D: usize>(
     e: &gear::GearParticles3,
     m: &gear::SurfaceMesh3,
 ) -> SurfaceMesh<D> {
+    let swept = &m.triangles[..m.swept_triangles];
+    let mut index = vec![usize::MAX; m.points.len()];
+    let mut kept = Vec::new();
+    for &v in swept.iter().flatten() {
+        if index[v] == usize::MAX {
+            index[v] = kept.len();
+            kept.push(v);
+        }
+    }
     SurfaceMesh {
-        particles: m.particles.clone(),
-        offsets: m
-            .particles
+        particles: kept.iter().map(|&v| m.particles[v]).collect(),
+        offsets: kept
             .iter()
-            .zip(&m.points)
-            .map(|(&k, q)| {
-                let x = e.positions[k];
+            .map(|&v| {
+                let (q, x) = (m.points[v], e.positions[m.particles[v]]);
                 vector::<D>(&[q[0] - x[0], q[1] - x[1], q[2] - x[2]])
             })
             .collect(),
-        normals: m.normals.iter().map(|n| vector::<D>(n)).collect(),
-        triangles: m.triangles.clone(),
+        normals: kept
+            .iter()
+            .map(|&v| {
+                let n = m.normals[v];
+                let len = n[0].hypot(n[1]);
+                vector::<D>(&[n[0] / len, n[1] / len, 0.0])
+            })
+            .collect(),
+        triangles: swept.iter().map(|t| t.map(|v| index[v])).collect(),
     }
 }
 

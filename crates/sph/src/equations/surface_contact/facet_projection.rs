@@ -19,6 +19,12 @@ pub(super) struct FacetPoint {
     pub(super) beyond_edge: bool,
 }
 
+/// How far beyond an open edge of the master, in the triangle's size, a slave vertex is still in contact.
+const EDGE_REACH: Real = 0.05;
+
+/// Barycentric weights down to minus this count as inside a triangle.
+const INSIDE_TOLERANCE: Real = 1e-9;
+
 /// The closest point of triangle `t` to `y`: its barycentric weights, whether it is the foot of the normal
 /// (inside), and else the edge `k` (from corner `k` to `k + 1`) and its parameter `s` along it that hold it.
 pub(super) fn closest_on_triangle<const D: usize>(
@@ -33,8 +39,12 @@ pub(super) fn closest_on_triangle<const D: usize>(
         let wb = (d11 * d20 - d01 * d21) / denom;
         let wc = (d00 * d21 - d01 * d20) / denom;
         let wa = 1.0 - wb - wc;
-        if wa >= 0.0 && wb >= 0.0 && wc >= 0.0 {
-            return ([wa, wb, wc], None);
+        // On an edge to round-off (a vertex at the open edge where a gear's flank ends): inside.
+        let on = -INSIDE_TOLERANCE;
+        if wa >= on && wb >= on && wc >= on {
+            let w = [wa.max(0.0), wb.max(0.0), wc.max(0.0)];
+            let sum = w[0] + w[1] + w[2];
+            return (w.map(|x| x / sum), None);
         }
     }
     // Outside (or degenerate): the closest of the three edges.
@@ -95,10 +105,19 @@ impl<const D: usize> SurfaceContact<D> {
         let c: Vector<D> = (0..3).map(|k| t[k] * weights[k]).sum();
         let ids = self.facets.vertices(f);
         let open = self.facets.open_edge[f as usize];
-        let beyond_edge = match edge {
+        let on_open = match edge {
             None => false,
             Some((k, s)) if s > 0.0 && s < 1.0 => open[k],
             Some((k, s)) => self.facets.open_vertex[ids[if s <= 0.0 { k } else { (k + 1) % 3 }]],
+        };
+        // Beyond an open edge by more than a twentieth of the triangle: a vertex nearer to it still has most of its
+        // tributary cell over the surface (two gears' flanks end in the same end plane; the deformation moves
+        // their edge vertices a little out of it, one way or the other).
+        let beyond_edge = on_open && {
+            let m = cross(&(t[1] - t[0]), &(t[2] - t[0]));
+            let n = m / m.norm().max(Real::MIN_POSITIVE);
+            let d = y - c;
+            (d - n * d.dot(&n)).norm() > EDGE_REACH * m.norm().sqrt()
         };
         FacetPoint {
             facet: f,

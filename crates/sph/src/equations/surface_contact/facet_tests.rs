@@ -205,14 +205,24 @@ fn vertices_beyond_a_face_edge_are_not_in_contact() {
     let dx = 1e-3;
     let (mut sc, _) = two_faces(dx, 0.7 * dx, 1e-7);
     evaluate(&mut sc, &settings(), 0.0);
-    // Face b overhangs face a on every side; its vertices outside face a's edges (x or y beyond [0, 20 dx]) have
-    // no force as slaves: their penetration is zero.
+    // Face b overhangs face a on every side; its vertices beyond face a's edges (x or y outside [0, 20 dx]) by more
+    // than a twentieth of a triangle's size (dx) have no force as slaves: their penetration is zero. Those within it
+    // are in contact.
+    let (mut beyond, mut within) = (0, 0);
     for v in (0..sc.len()).filter(|&v| sc.body[v] == 1) {
         let y = sc.position[v];
-        if (0..2).any(|d| y[d] < -1e-9 || y[d] > 20.0 * dx + 1e-9) {
+        let out = (0..2)
+            .map(|d| (-y[d]).max(y[d] - 20.0 * dx))
+            .fold(f64::NEG_INFINITY, f64::max);
+        if out > 0.05 * dx + 1e-9 {
+            beyond += 1;
             assert_eq!(sc.penetration[v], 0.0, "vertex at {y:?}");
+        } else if out > 1e-9 {
+            within += 1;
+            assert!(sc.penetration[v] > 0.0, "vertex at {y:?}");
         }
     }
+    assert!(beyond > 0, "{beyond} beyond, {within} within");
 }
 
 #[test]
