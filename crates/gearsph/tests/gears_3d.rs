@@ -154,3 +154,84 @@ fn face_width_keys_in_bad_form_are_refused_naming_the_key() {
     ];
     assert!(Case::from_toml("", "ok", &ok.map(String::from)).is_ok());
 }
+
+/// The face-width study at reduced size: a 4 mm face (10 layers) at 240 rpm over 0-3 us, the profile (and face
+/// load) at 3 us.
+fn face_run(name: &str, overrides: &[&str]) -> RunResult {
+    let mut o = vec![
+        "gear_pair.driver.speed_rpm=240",
+        "gear_pair.face_width=4e-3",
+        "solver.end_time=3e-6",
+        "output.profile_times=[3e-6]",
+        "output.history_interval=50e-9",
+    ];
+    o.extend(overrides);
+    run(name, &o)
+}
+
+fn profile_number(r: &RunResult, key: &str) -> f64 {
+    r.summary["profiles"][0][key].as_f64().unwrap()
+}
+
+/// Misalignment F_beta = 8 um over the 4 mm face (the tilt of 20 um over the paper's 10 mm) with no initial gap:
+/// the contact begins at the end face of smallest z (its force-weighted axial position within 2 dx of that face
+/// over the first microsecond of contact) and the load piles up there (face load factor above 1.5 at 3 us).
+/// Aligned, with free faces, the load is nearly uniform (factor at most 1.15); with the same crowning on the
+/// driver's flank the contact stays at mid face (within 1 dx).
+#[test]
+fn misalignment_loads_one_end_of_the_face_and_crowning_centres_the_contact() {
+    let dx = 0.4e-3;
+    let half = 2e-3;
+    let tilted = face_run("misaligned", &["gear_pair.misalignment=8e-6"]);
+    let (t, z, f) = (
+        column(&tilted, "time_s"),
+        column(&tilted, "contact_centroid_z_m"),
+        column(&tilted, "contact_force_n"),
+    );
+    let start = t
+        .iter()
+        .zip(&f)
+        .find(|(_, &f)| f > 0.0)
+        .map(|(&t, _)| t)
+        .expect("no contact");
+    let early: Vec<f64> = t
+        .iter()
+        .zip(&z)
+        .filter(|(&t, _)| t >= start && t <= start + 1e-6)
+        .map(|(_, &z)| z)
+        .collect();
+    let farthest = early.iter().map(|z| z + half).fold(0.0, f64::max);
+    let factor = profile_number(&tilted, "face_load_factor");
+    println!(
+        "misaligned: contact from {:.3} us, centroid within {:.3} dx of the end face over its first us; face load \
+         factor {factor:.3} at 3 us",
+        start * 1e6,
+        farthest / dx
+    );
+    assert!(!early.is_empty() && farthest < 2.0 * dx, "{farthest}");
+    assert!(factor > 1.5, "{factor}");
+
+    let aligned = face_run("aligned", &[]);
+    let factor = profile_number(&aligned, "face_load_factor");
+    let centre = profile_number(&aligned, "face_load_centroid_z_m");
+    println!(
+        "aligned: face load factor {factor:.4}, centroid {:.4} dx",
+        centre / dx
+    );
+    assert!(factor <= 1.15, "{factor}");
+
+    let crowned = face_run("crowned", &["gear_pair.driver.crowning=5e-6"]);
+    let z = column(&crowned, "contact_centroid_z_m");
+    let worst = z
+        .iter()
+        .filter(|z| z.is_finite())
+        .map(|z| z.abs())
+        .fold(0.0, f64::max);
+    let factor = profile_number(&crowned, "face_load_factor");
+    println!(
+        "crowned: centroid within {:.4} dx of mid face over the run; face load factor {factor:.3}",
+        worst / dx
+    );
+    assert!(worst < dx, "{worst}");
+    assert!(factor > 1.15, "{factor}");
+}
