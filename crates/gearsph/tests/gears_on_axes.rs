@@ -289,3 +289,75 @@ fn impact_on_axes_matches_the_two_inertia_model() {
     assert!((peak / lumped_force - 1.0).abs() < 0.15);
     assert!((at / quarter - 1.0).abs() < 0.15);
 }
+
+/// The same impact in 3D (a 0.8 mm face, 2 layers, held in plane strain as the 2D mesh stiffness is): the gears'
+/// inertias are the whole gears' over the face width (kg m^2), the mesh stiffness the 2D one times the face width;
+/// the peak force within 15% of the lumped model's and at its quarter period within 15%.
+#[test]
+fn impact_on_axes_in_3d_matches_the_two_inertia_model() {
+    let face = 0.8e-3;
+    let plane = [COARSE, "gear_pair.teeth=3"];
+    let width = format!("gear_pair.face_width={face}");
+    let solid = [
+        COARSE,
+        "gear_pair.teeth=3",
+        "domain.dimension=3",
+        width.as_str(),
+        "gear_pair.faces=\"plane_strain\"",
+    ];
+    let m = model::build::<3>(&axes_case(&solid)).unwrap();
+    let gm = m.gear.clone().unwrap();
+    let (j1, j2) = (gm.hubs[0].unwrap().inertia, gm.hubs[1].unwrap().inertia);
+    let plane_model = model::build::<2>(&axes_case(&plane)).unwrap();
+    let j1_per_metre = plane_model.gear.unwrap().hubs[0].unwrap().inertia;
+    assert!(
+        (j1 / (j1_per_metre * face) - 1.0).abs() < 1e-9,
+        "{j1} vs {j1_per_metre} x {face}"
+    );
+    let (rb1, rb2) = (
+        gm.pair.driver().base_radius(),
+        gm.pair.driven().base_radius(),
+    );
+    let m_eq = j1 * j2 / (j1 * rb2 * rb2 + j2 * rb1 * rb1);
+    let v_rel = gm.driver_omega.abs() * rb1;
+    let opts = gearsph::mesh::MeshOptions {
+        load: gearsph::mesh::MeshLoad::LineLoad(5e5),
+        positions: 1,
+        roll_angles: Some(vec![gm.pair.working_pressure_angle().tan()]),
+        max_iterations: 50,
+        progress: None,
+        tangent: sph::statics::TangentMode::Split,
+    };
+    let k = face
+        * gearsph::mesh::run_mesh(&axes_case(&plane), &opts)
+            .unwrap()
+            .points[0]
+            .mesh_stiffness;
+    let lumped_force = v_rel * (k * m_eq).sqrt();
+    let quarter = 0.5 * std::f64::consts::PI * (m_eq / k).sqrt();
+    let mut s = TotalLagrangianSolver::<CubicSpline, 3>::new(
+        m.settings.clone(),
+        m.bodies.clone(),
+        m.total_lagrangian.unwrap(),
+    )
+    .unwrap();
+    let (mut peak, mut at) = (0.0_f64, 0.0);
+    while s.time() < 1.4 * quarter {
+        s.step().unwrap();
+        let f = s.contact_forces()[0].norm();
+        if f > peak {
+            (peak, at) = (f, s.time());
+        }
+    }
+    println!(
+        "impact on axes in 3D: J1 {j1:.4e}, J2 {j2:.4e} kg m^2, m_eq {m_eq:.4e} kg, k {:.3} N/um; lumped peak \
+         {lumped_force:.4e} N at {:.2} us, SPH {peak:.4e} N at {:.2} us ({:+.1}%, {:+.1}%)",
+        1e-6 * k,
+        1e6 * quarter,
+        1e6 * at,
+        100.0 * (peak / lumped_force - 1.0),
+        100.0 * (at / quarter - 1.0)
+    );
+    assert!((peak / lumped_force - 1.0).abs() < 0.15);
+    assert!((at / quarter - 1.0).abs() < 0.15);
+}
