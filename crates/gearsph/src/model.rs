@@ -3,6 +3,7 @@
 
 mod faces;
 mod gears;
+mod solid_gears;
 
 use crate::case::scheme::GearTouch;
 pub use crate::case::scheme::{penalty_settings, surface_contact_settings};

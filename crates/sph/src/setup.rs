@@ -128,6 +128,17 @@ pub struct BodyInfo {
     pub sound_speed: Real,
 }
 
+/// Particles are held along z in 3D models only.
+fn check_held_along_z<const D: usize>(body: &BodySetup<D>) -> Result<(), SphError> {
+    if D != 3 && body.held_along_z.iter().any(|&h| h) {
+        return Err(SphError::InvalidSetup(format!(
+            "body `{}`: particles held along z in a {D}D model",
+            body.name
+        )));
+    }
+    Ok(())
+}
+
 /// A hub's flags, inertia, torque and speed, checked.
 fn check_hub<const D: usize>(
     name: &str,
@@ -234,12 +245,7 @@ pub(crate) fn set_up<K: Kernel, const D: usize>(
         if let Some(hub) = &body.hub {
             check_hub(&body.name, hub, n)?;
         }
-        if D != 3 && body.held_along_z.iter().any(|&h| h) {
-            return Err(SphError::InvalidSetup(format!(
-                "body `{}`: particles held along z in a {D}D model",
-                body.name
-            )));
-        }
+        check_held_along_z(body)?;
         let mut sizes = body.particle_volumes.iter().chain(&body.particle_spacings);
         if let Some(bad) = sizes.find(|v| !(v.is_finite() && **v > 0.0)) {
             return Err(SphError::InvalidSetup(format!(
@@ -282,15 +288,9 @@ pub(crate) fn set_up<K: Kernel, const D: usize>(
         .iter()
         .flat_map(|b| (0..b.positions.len()).map(move |k| b.surface.get(k).copied()))
         .collect();
-    let along_z: Vec<bool> = bodies
-        .iter()
-        .flat_map(|b| (0..b.positions.len()).map(move |k| b.held_along_z.get(k) == Some(&true)))
-        .collect();
     let order = CellGrid::new(&particles.position, radii.max_support::<K>()).sorted_order();
     particles.permute(&order);
-    let held_along_z: Vec<u32> = (0..order.len() as u32)
-        .filter(|&i| along_z[order[i as usize] as usize])
-        .collect();
+    let held_along_z = held_along_z(bodies, &order);
     let given_surface: Vec<Option<bool>> =
         order.iter().map(|&k| given_surface[k as usize]).collect();
     let dx = settings.spacing;
@@ -318,6 +318,18 @@ pub(crate) fn set_up<K: Kernel, const D: usize>(
         graded,
         held_along_z,
     })
+}
+
+/// The particles held along z, in the solver's order `order` (cell order: `order[i]` is the given index of
+/// particle `i`).
+fn held_along_z<const D: usize>(bodies: &[BodySetup<D>], order: &[u32]) -> Vec<u32> {
+    let given: Vec<bool> = bodies
+        .iter()
+        .flat_map(|b| (0..b.positions.len()).map(move |k| b.held_along_z.get(k) == Some(&true)))
+        .collect();
+    (0..order.len() as u32)
+        .filter(|&i| given[order[i as usize] as usize])
+        .collect()
 }
 
 /// The surface layer of the initial configuration from `neighbours` (a list of at least the largest support):

@@ -2,14 +2,15 @@
 //! or lattice, extruded in 3D), the driver's initial spin, the driven gear's held rim, each gear's hub on its
 //! axis, and what the outputs need (the driven flank line, the root fillets).
 
+use super::solid_gears::{solid, GearBodyParticles};
 use super::{material, vector};
 use crate::case::{
     AxisSpec, Case, ContactPointChoice, DrivenFixed, GearPairSpec, Inertia, TeethModelled,
 };
 use crate::{AppError, AppResult};
-use sph::equations::surface_contact::{SurfaceChain, SurfaceMesh};
+use sph::equations::surface_contact::SurfaceChain;
 use sph::motion::HubSetup;
-use sph::{BodySetup, ElasticMaterial, Vector};
+use sph::{BodySetup, ElasticMaterial};
 
 /// The gear pair of a model: geometry, placement and the driven flank line for the tooth-profile stress.
 #[derive(Debug, Clone)]
@@ -448,17 +449,6 @@ fn held_at_rim(gp: &GearPairSpec, p: &gear::GearParticles) -> Vec<bool> {
         .collect()
 }
 
-/// The particles of one gear body in the solver's dimension.
-struct GearBodyParticles<'a, const D: usize> {
-    positions: Vec<Vector<D>>,
-    volume: f64,
-    surface: &'a [bool],
-    contact_surface: Vec<SurfaceChain<D>>,
-    contact_mesh: Vec<SurfaceMesh<D>>,
-    /// The plane model whose per-particle volumes and spacings the body takes (a graded model).
-    graded: Option<&'a gear::GearParticles>,
-}
-
 /// A gear body from its particles; `spin`: the driver's initial rotation, `None` for a gear at rest.
 fn gear_body<const D: usize>(
     name: &str,
@@ -545,56 +535,6 @@ fn plane<const D: usize>(p: &gear::GearParticles, graded: bool) -> GearBodyParti
         contact_surface: gear_surface(p),
         contact_mesh: Vec::new(),
         graded: graded.then_some(p),
-    }
-}
-
-/// A 3D gear body's particles: the extruded model, with its triangulated contact surface if it has one.
-fn solid<const D: usize>(e: &gear::GearParticles3) -> GearBodyParticles<'_, D> {
-    GearBodyParticles {
-        positions: e.positions.iter().map(|x| vector::<D>(x)).collect(),
-        volume: e.volume_per_particle,
-        surface: &e.on_surface,
-        contact_surface: Vec::new(),
-        contact_mesh: e.surface.iter().map(|m| contact_mesh(e, m)).collect(),
-        graded: None,
-    }
-}
-
-/// The solver's contact mesh of an extruded model: its swept surface (the flanks, fillets, tip and root land),
-/// open at the end faces, with the outline's own normals at the end rows. The end faces never touch the other
-/// gear; with them in the contact, a flank vertex at an end face would find the end face's triangle under it as
-/// its closest and touch nothing.
-fn contact_mesh<const D: usize>(
-    e: &gear::GearParticles3,
-    m: &gear::SurfaceMesh3,
-) -> SurfaceMesh<D> {
-    let swept = &m.triangles[..m.swept_triangles];
-    let mut index = vec![usize::MAX; m.points.len()];
-    let mut kept = Vec::new();
-    for &v in swept.iter().flatten() {
-        if index[v] == usize::MAX {
-            index[v] = kept.len();
-            kept.push(v);
-        }
-    }
-    SurfaceMesh {
-        particles: kept.iter().map(|&v| m.particles[v]).collect(),
-        offsets: kept
-            .iter()
-            .map(|&v| {
-                let (q, x) = (m.points[v], e.positions[m.particles[v]]);
-                vector::<D>(&[q[0] - x[0], q[1] - x[1], q[2] - x[2]])
-            })
-            .collect(),
-        normals: kept
-            .iter()
-            .map(|&v| {
-                let n = m.normals[v];
-                let len = n[0].hypot(n[1]);
-                vector::<D>(&[n[0] / len, n[1] / len, 0.0])
-            })
-            .collect(),
-        triangles: swept.iter().map(|t| t.map(|v| index[v])).collect(),
     }
 }
 
