@@ -17,13 +17,16 @@ LONGER = ["discretization.spacing=0.25e-3", "solver.end_time=5e-6", "output.snap
 
 CHILD = textwrap.dedent(
     """
-    import sys, gearsph
+    import sys, time, gearsph
     case = gearsph.Case.embedded("block-impact")
     for s in sys.argv[2:]:
         case = case.set(s)
     def told(t, end, steps, rate):
         if steps == 40:
             print("running", flush=True)
+            # The run waits here while the signal arrives and is handled, so that a loaded machine cannot let it
+            # finish first.
+            time.sleep(1.0)
     try:
         gearsph.run(case, out=sys.argv[1], threads=1, progress=told, figures=False)
         print("completed", flush=True)

@@ -34,13 +34,17 @@ impl Watch {
         let hook = callback.map(|f| {
             ProgressHook(Arc::new(move |p: RunProgress| {
                 Python::attach(|py| {
-                    let mut kept = kept.lock().unwrap_or_else(|e| e.into_inner());
-                    if kept.is_some() {
+                    if kept.lock().unwrap_or_else(|e| e.into_inner()).is_some() {
                         return;
                     }
+                    // Not holding the lock while the callable runs: it may release the GIL (a sleep, a write),
+                    // and the waiting thread, handling a signal meanwhile, takes the lock with the GIL held.
                     let args = (p.time, p.end_time, p.steps, p.particle_steps_per_second);
                     if let Err(e) = f.call1(py, args) {
-                        *kept = Some(e);
+                        let mut kept = kept.lock().unwrap_or_else(|e| e.into_inner());
+                        if kept.is_none() {
+                            *kept = Some(e);
+                        }
                         flag.store(true, Ordering::SeqCst);
                     }
                 })

@@ -290,16 +290,18 @@ fn impact_on_axes_matches_the_two_inertia_model() {
     assert!((at / quarter - 1.0).abs() < 0.15);
 }
 
-/// The same impact in 3D (a 0.8 mm face, 2 layers, held in plane strain as the 2D mesh stiffness is): the gears'
+/// The same impact in 3D (a 1 mm face, 2 layers of 0.5 mm, held in plane strain as the 2D mesh stiffness is): the gears'
 /// inertias are the whole gears' over the face width (kg m^2), the mesh stiffness the 2D one times the face width;
 /// the peak force within 15% of the lumped model's and at its quarter period within 15%.
 #[test]
 fn impact_on_axes_in_3d_matches_the_two_inertia_model() {
-    let face = 0.8e-3;
-    let plane = [COARSE, "gear_pair.teeth=3"];
+    let face = 1.0e-3;
+    // Coarser than the 2D test's: 0.5 mm, two layers, so that the 78 us stay short (76 s in the test profile).
+    let spacing = "discretization.spacing=0.5e-3";
+    let plane = [spacing, "gear_pair.teeth=3"];
     let width = format!("gear_pair.face_width={face}");
     let solid = [
-        COARSE,
+        spacing,
         "gear_pair.teeth=3",
         "domain.dimension=3",
         width.as_str(),
