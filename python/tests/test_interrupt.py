@@ -17,7 +17,9 @@ LONGER = ["discretization.spacing=0.25e-3", "solver.end_time=5e-6", "output.snap
 
 CHILD = textwrap.dedent(
     """
-    import sys, time, gearsph
+    import signal, sys, time, gearsph
+    # Python keeps SIGINT ignored when it starts with it ignored (a shell's background job): handle it as usual.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     case = gearsph.Case.embedded("block-impact")
     for s in sys.argv[2:]:
         case = case.set(s)
