@@ -46,4 +46,4 @@ pub use involute::{inv, inv_inverse};
 pub use outline::{Outline, PointKind, Sampling, Teeth, ARC_CHORD_ERROR_MODULES};
 pub use pair::{ContactPoint, GearPair, LineOfAction, PairSpec, Placement, Pose};
 pub use particles::{GearParticles, Region, SurfaceLine, MAX_PARTICLES, MIN_PARTICLES_ACROSS_TIP};
-pub use solid::{extrude, extrude_fitted, row_z, GearParticles3, SurfaceMesh3};
+pub use solid::{extrude, extrude_fitted, row_z, surface_rows, GearParticles3, SurfaceMesh3};

@@ -37,13 +37,19 @@ pub struct GearParticles3 {
 
 /// A triangulated surface through particles: vertex `k` lies at `points[k]`, beside particle `particles[k]`, with
 /// the outward unit normal `normals[k]` (at an edge between the swept outline and an end face, the normalised sum
-/// of both); each triangle names three vertices.
+/// of both), and moves as the point `carried[k]` of its particle's layer does; each triangle names three
+/// vertices.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SurfaceMesh3 {
-    /// The particle of each vertex, as an index into [`GearParticles3::positions`]; no particle carries two.
+    /// The particle of each vertex, as an index into [`GearParticles3::positions`]. A particle of an end layer
+    /// carries the vertex of its layer's row and that of the end plane.
     pub particles: Vec<usize>,
     /// The vertices, metres: points of the exact outline (z = +-face_width / 2 at the end faces) or of an end face.
     pub points: Vec<[f64; 3]>,
+    /// The point whose motion each vertex follows, metres: the vertex itself, but on an end plane its point in
+    /// the plane of its particle's layer, half a layer inside, so that the rows of vertices load the layers of
+    /// particles evenly.
+    pub carried: Vec<[f64; 3]>,
     /// Outward unit normal at each vertex.
     pub normals: Vec<[f64; 3]>,
     /// The triangles, as indices into the vertices: first the swept surface's (flanks, fillets, tip, root land),
@@ -130,13 +136,27 @@ pub fn extrude(
     Ok(out)
 }
 
-/// z of the row of surface vertices of layer `k` of `layers` across `face_width` ([`extrude_fitted`]): evenly
-/// spaced from -face_width / 2 to face_width / 2.
-pub fn row_z(k: usize, layers: usize, face_width: f64) -> f64 {
-    if k + 1 == layers {
+/// Rows of surface vertices across the face of a model of `layers` layers ([`extrude_fitted`]): one at each end
+/// plane and one in the plane of each layer.
+pub fn surface_rows(layers: usize) -> usize {
+    layers + 2
+}
+
+/// z of row `row` of [`surface_rows`]`(layers)` across `face_width`: -face_width / 2 for the first,
+/// face_width / 2 for the last, and in between the planes of the layers.
+pub fn row_z(row: usize, layers: usize, face_width: f64) -> f64 {
+    if row == 0 {
+        return -0.5 * face_width;
+    }
+    if row > layers {
         return 0.5 * face_width;
     }
-    -0.5 * face_width + k as f64 * face_width / (layers - 1) as f64
+    layer_z(row - 1, face_width / layers as f64, face_width)
+}
+
+/// The layer whose particles carry row `row` of [`surface_rows`]`(layers)`.
+fn row_layer(row: usize, layers: usize) -> usize {
+    row.saturating_sub(1).min(layers - 1)
 }
 
 /// z of layer `k` of spacing `dz` across `face_width`.
@@ -146,9 +166,10 @@ fn layer_z(k: usize, dz: f64, face_width: f64) -> f64 {
 
 /// [`extrude`] of a surface-fitted plane model, with its contact surface ([`GearParticles3::surface`]).
 ///
-/// The surface lines of the plane model are swept across the face width: one row of vertices per layer, beside
-/// that layer's particle of the outermost fitted layer, the rows evenly spaced from one end plane to the other
-/// ([`row_z`]), so that the swept surface spans the whole face width. Each end face is the constrained Delaunay
+/// The surface lines of the plane model are swept across the face width: one row of vertices in the plane of each
+/// layer, beside that layer's particle of the outermost fitted layer, and one on each end plane, carried by the
+/// end layer's particles ([`row_z`]), so that the swept surface spans the whole face width and each layer's
+/// particles carry the row in their own plane. Each end face is the constrained Delaunay
 /// triangulation of its layer's particles (those of the surface lines at their outline points) with the surface
 /// lines as edges, less the triangles outside `outline` (the placed outline of the model, which holds what the
 /// lines leave open: the root spaces, a sector's cuts, the rim or bore) and the slivers along the unfitted
@@ -188,9 +209,9 @@ pub fn extrude_fitted(
 struct SurfaceBuilder<'a> {
     plane: &'a GearParticles,
     layers: usize,
-    half_width: f64,
+    face_width: f64,
     mesh: SurfaceMesh3,
-    /// The vertex of each (layer, plane particle), where it has one.
+    /// The vertex of each (row, plane particle), where it has one.
     vertex: HashMap<(usize, usize), usize>,
 }
 
@@ -199,10 +220,11 @@ impl<'a> SurfaceBuilder<'a> {
         SurfaceBuilder {
             plane,
             layers: solid.layers,
-            half_width: 0.5 * face_width,
+            face_width,
             mesh: SurfaceMesh3 {
                 particles: Vec::new(),
                 points: Vec::new(),
+                carried: Vec::new(),
                 normals: Vec::new(),
                 triangles: Vec::new(),
                 swept_triangles: 0,
@@ -211,49 +233,51 @@ impl<'a> SurfaceBuilder<'a> {
         }
     }
 
+    fn rows(&self) -> usize {
+        surface_rows(self.layers)
+    }
+
     fn build(mut self, outline: &Outline) -> SurfaceMesh3 {
         self.sweep_lines();
         self.mesh.swept_triangles = self.mesh.triangles.len();
         let faces = end_face_triangles(self.plane, outline, MAX_END_EDGE * self.plane.spacing);
-        for layer in [0, self.layers - 1] {
+        for row in [0, self.rows() - 1] {
             for t in &faces {
-                let tri = t.map(|k| self.end_vertex(layer, k));
+                let tri = t.map(|k| self.end_vertex(row, k));
                 self.mesh.triangles.push(tri);
             }
         }
         self.mesh
     }
 
-    /// z of the row of vertices beside `layer`: the rows are evenly spaced from one end plane to the other, so
-    /// that every row but the two at the end faces has the same tributary width b / (n - 1) (within half a layer
-    /// spacing of its particle).
-    fn row_z(&self, layer: usize) -> f64 {
-        row_z(layer, self.layers, 2.0 * self.half_width)
-    }
-
-    fn push_vertex(&mut self, layer: usize, k: usize, point: [f64; 3], normal: [f64; 3]) -> usize {
+    /// Pushes the vertex of plane particle `k` in `row` at `(x, y)` of `point`, carried by the row's layer.
+    fn push_vertex(&mut self, row: usize, k: usize, point: [f64; 2], normal: [f64; 3]) -> usize {
         let v = self.mesh.particles.len();
+        let layer = row_layer(row, self.layers);
+        let z = row_z(row, self.layers, self.face_width);
+        let carried_z = layer_z(layer, self.face_width / self.layers as f64, self.face_width);
         self.mesh
             .particles
             .push(layer * self.plane.positions.len() + k);
-        self.mesh.points.push(point);
+        self.mesh.points.push([point[0], point[1], z]);
+        self.mesh.carried.push([point[0], point[1], carried_z]);
         self.mesh.normals.push(normal);
-        self.vertex.insert((layer, k), v);
+        self.vertex.insert((row, k), v);
         v
     }
 
-    /// The rows of the surface lines, one per layer, joined into two triangles per quad.
+    /// The rows of the surface lines, joined into two triangles per quad.
     fn sweep_lines(&mut self) {
         let plane = self.plane;
+        let rows_count = self.rows();
         for line in &plane.surface_lines {
             let n = line.particles.len();
-            let mut rows = Vec::with_capacity(self.layers);
-            for layer in 0..self.layers {
-                let z = self.row_z(layer);
+            let mut rows = Vec::with_capacity(rows_count);
+            for r in 0..rows_count {
                 // At an end face the normal leans half-way towards the face's.
-                let lean: f64 = if layer == 0 {
+                let lean: f64 = if r == 0 {
                     -1.0
-                } else if layer + 1 == self.layers {
+                } else if r + 1 == rows_count {
                     1.0
                 } else {
                     0.0
@@ -263,9 +287,9 @@ impl<'a> SurfaceBuilder<'a> {
                         let (p, nv) = (line.points[i], line.normals[i]);
                         let norm = (1.0 + lean * lean).sqrt();
                         self.push_vertex(
-                            layer,
+                            r,
                             line.particles[i],
-                            [p[0], p[1], z],
+                            p,
                             [nv[0] / norm, nv[1] / norm, lean / norm],
                         )
                     })
@@ -273,8 +297,8 @@ impl<'a> SurfaceBuilder<'a> {
                 rows.push(row);
             }
             let segments = if line.closed { n } else { n.saturating_sub(1) };
-            for layer in 0..self.layers - 1 {
-                let (a, b) = (&rows[layer], &rows[layer + 1]);
+            for r in 0..rows_count - 1 {
+                let (a, b) = (&rows[r], &rows[r + 1]);
                 for i in 0..segments {
                     let j = (i + 1) % n;
                     self.mesh.triangles.push([a[i], a[j], b[j]]);
@@ -284,20 +308,15 @@ impl<'a> SurfaceBuilder<'a> {
         }
     }
 
-    /// The vertex of plane particle `k` on the end face of `layer` (0 or the last): its surface-line vertex, or a
-    /// new one on the end plane.
-    fn end_vertex(&mut self, layer: usize, k: usize) -> usize {
-        if let Some(&v) = self.vertex.get(&(layer, k)) {
+    /// The vertex of plane particle `k` on the end face of `row` (the first or the last): its surface-line
+    /// vertex, or a new one on the end plane.
+    fn end_vertex(&mut self, row: usize, k: usize) -> usize {
+        if let Some(&v) = self.vertex.get(&(row, k)) {
             return v;
         }
-        let side = if layer == 0 { -1.0 } else { 1.0 };
+        let side = if row == 0 { -1.0 } else { 1.0 };
         let p = self.plane.positions[k];
-        self.push_vertex(
-            layer,
-            k,
-            [p[0], p[1], side * self.half_width],
-            [0.0, 0.0, side],
-        )
+        self.push_vertex(row, k, p, [0.0, 0.0, side])
     }
 }
 

@@ -5,7 +5,7 @@ use gear::{
     extrude, extrude_fitted, Gear, GearParticles, GearParticles3, GearSpec, Pose, SurfaceMesh3,
     Teeth,
 };
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 
 const M: f64 = 4e-3;
 const DX: f64 = 0.4e-3;
@@ -113,9 +113,21 @@ fn a_whole_gear_surface_is_closed_but_at_the_unfitted_rim() {
         mesh.points.len(),
         mesh.triangles.len()
     );
-    // One vertex per particle at most.
-    let distinct: HashSet<usize> = mesh.particles.iter().copied().collect();
-    assert_eq!(distinct.len(), mesh.particles.len());
+    // One vertex per particle, two for the particles of the end layers' surface lines (their layer's row and the
+    // end plane's).
+    let mut carried: HashMap<usize, usize> = HashMap::new();
+    for &p in &mesh.particles {
+        *carried.entry(p).or_insert(0) += 1;
+    }
+    let n2 = p2.positions.len();
+    for (&p, &count) in &carried {
+        let layer = p / n2;
+        let end = layer == 0 || layer + 1 == p3.layers;
+        assert!(
+            count == 1 || (count == 2 && end),
+            "particle {p} carries {count}"
+        );
+    }
     // Every edge is held by two triangles, but along the rim's inner circle, which no surface line fits: there the
     // end faces end on their lattice particles, within two spacings of the rim radius.
     let r_i = g.root_radius() - M;
@@ -187,19 +199,23 @@ fn vertices_lie_on_the_outline_or_the_end_planes_with_outward_normals() {
         let particle = mesh.particles[v];
         let (layer, k) = (particle / n2, particle % n2);
         let x = p3.positions[particle];
+        // Every vertex moves as its point in its particle's layer does.
+        assert_eq!(mesh.carried[v], [q[0], q[1], x[2]]);
         assert!((nv[0].powi(2) + nv[1].powi(2) + nv[2].powi(2) - 1.0).abs() < 1e-12);
         let end = layer == 0 || layer + 1 == p3.layers;
         match on_line.get(&k) {
             Some(&(p, n)) => {
                 assert_eq!([q[0], q[1]], p);
-                // Rows evenly spaced across the face, within half a layer of their particles.
-                let row = -0.5 * face + layer as f64 * face / (p3.layers - 1) as f64;
+                // A row in the plane of its particle's layer, or on an end plane beside an end layer.
+                let on_end_plane = (q[2].abs() - 0.5 * face).abs() < 1e-15;
                 assert!(
-                    (q[2] - row).abs() < 1e-15
-                        && (q[2] - x[2]).abs() <= 0.5 * p3.layer_spacing + 1e-15
+                    on_end_plane || (q[2] - x[2]).abs() < 1e-15,
+                    "row at {}",
+                    q[2]
                 );
-                if end {
-                    assert_eq!(q[2].abs(), 0.5 * face);
+                if on_end_plane {
+                    assert!(end);
+                    assert!((q[2] - x[2]).abs() <= 0.5 * p3.layer_spacing + 1e-15);
                     assert!((nv[2].abs() - 0.5f64.sqrt()).abs() < 1e-12);
                 } else {
                     assert_eq!([nv[0], nv[1], nv[2]], [n[0], n[1], 0.0]);

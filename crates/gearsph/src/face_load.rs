@@ -31,10 +31,25 @@ impl FaceLoad {
         face: FaceSlices,
     ) -> Option<FaceLoad> {
         let surfaces = solver.contact_surfaces()?;
-        // One slice per row of surface vertices (gear::row_z), as wide as the row's tributary strip: b / (n - 1),
-        // half that at the end faces.
-        let n = face.layers.max(2);
-        let pitch = face.width / (n - 1) as f64;
+        // One slice per row of surface vertices (gear::row_z), as wide as the row's tributary strip: half-way to
+        // the next rows (a layer spacing inside, a quarter of one at the end planes).
+        let n = gear::surface_rows(face.layers);
+        let z: Vec<f64> = (0..n)
+            .map(|k| gear::row_z(k, face.layers, face.width))
+            .collect();
+        let width: Vec<f64> = (0..n)
+            .map(|k| 0.5 * (z[(k + 1).min(n - 1)] - z[k.saturating_sub(1)]))
+            .collect();
+        // The nearest row: vertices keep the z of their row but for the driven gear's tilt (a few microns).
+        let row_of = |zv: f64| -> usize {
+            let mut best = 0;
+            for k in 1..n {
+                if (z[k] - zv).abs() < (z[best] - zv).abs() {
+                    best = k;
+                }
+            }
+            best
+        };
         let centre = gear.placement.driven.centre;
         let mut force = vec![Vector::<D>::zeros(); n];
         let mut weight = vec![0.0; n];
@@ -44,20 +59,16 @@ impl FaceLoad {
                 continue;
             }
             let y = surfaces.positions()[v];
-            let k = (((y[D - 1] + 0.5 * face.width) / pitch).round().max(0.0) as usize).min(n - 1);
+            let k = row_of(y[D - 1]);
             let m = f.norm();
             force[k] += *f;
             weight[k] += m;
             moment[k] += m * (y[0] - centre[0]).hypot(y[1] - centre[1]);
         }
-        let width = |k: usize| match k == 0 || k + 1 == n {
-            true => 0.5 * pitch,
-            false => pitch,
-        };
         Some(FaceLoad {
-            z: (0..n).map(|k| gear::row_z(k, n, face.width)).collect(),
-            line_load: (0..n).map(|k| force[k].norm() / width(k)).collect(),
-            width: (0..n).map(width).collect(),
+            line_load: (0..n).map(|k| force[k].norm() / width[k]).collect(),
+            z,
+            width,
             radius: (0..n)
                 .map(|k| match weight[k] > 0.0 {
                     true => moment[k] / weight[k],

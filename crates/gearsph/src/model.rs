@@ -63,8 +63,15 @@ fn material(case: &Case, name: &str, key: &str) -> AppResult<ElasticMaterial> {
 
 /// The total-Lagrangian settings of a case, `None` for the updated-Lagrangian formulation.
 pub fn total_lagrangian_settings(case: &Case) -> Option<TlSettings> {
+    // A plane-strain gear pair is a slice of gears that go on along their axes: the end planes are joined.
+    let periodic_along_z = case
+        .gear_pair
+        .as_ref()
+        .filter(|g| case.dimension() == 3 && g.faces == crate::case::Faces::PlaneStrain)
+        .map(|g| g.face_width);
     (case.solver.formulation == FormulationChoice::TotalLagrangian).then_some(TlSettings {
         hourglass: case.solver.hourglass,
+        periodic_along_z,
     })
 }
 

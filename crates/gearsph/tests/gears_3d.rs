@@ -89,6 +89,78 @@ fn the_3d_response_scales_with_the_speed_row_by_row() {
     }
 }
 
+/// Plane strain in 3D (`faces = "plane_strain"`: every particle held along z, the end planes joined) against the
+/// 2D run at the same spacing, layers and scheme, 240 rpm, 0-10 us: the contact force per metre of face width
+/// within 3% of the 2D row (rows above 20% of its peak), the driven gear's root stress peak within 5%, and the load
+/// uniform along the face (face load factor at 10 us at most 1.01). A 1.6 mm slice (4 layers) gives the 10 mm
+/// face's numbers: the joined slice is a gear that goes on along its axis.
+#[test]
+fn plane_strain_in_3d_is_the_2d_run_row_by_row() {
+    let common = [
+        "gear_pair.driver.speed_rpm=240",
+        "solver.end_time=10e-6",
+        "output.profile_times=[10e-6]",
+    ];
+    let mut o: Vec<&str> = common.to_vec();
+    o.push("gear_pair.faces=\"plane_strain\"");
+    let solid = run("plane-strain-3d", &o);
+    let plane_sets: Vec<String> = common
+        .iter()
+        .chain(&[
+            "discretization.spacing=0.4e-3",
+            "output.snapshot_interval=1.0",
+        ])
+        .map(|s| s.to_string())
+        .collect();
+    let case = Case::from_toml("", "plane-strain-2d", &plane_sets).unwrap();
+    let dir = temp_dir("gears3d", "plane-strain-2d");
+    let plane = run_case(&case, &RunOptions::new(&dir)).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    let face = 1.6e-3;
+    let (f3, f2) = (
+        column(&solid, "contact_force_n"),
+        column(&plane, "contact_force_n"),
+    );
+    let (t3, t2) = (column(&solid, "time_s"), column(&plane, "time_s"));
+    assert_eq!(f3.len(), f2.len());
+    let peak = f2.iter().cloned().fold(0.0, f64::max);
+    let (mut worst, mut at, mut rows) = (0.0f64, 0.0, 0);
+    for k in 0..f2.len() {
+        assert!(
+            (t3[k] - t2[k]).abs() < 50e-9,
+            "row {k}: {} vs {}",
+            t3[k],
+            t2[k]
+        );
+        if f2[k] > 0.2 * peak {
+            rows += 1;
+            let d = f3[k] / face / f2[k] - 1.0;
+            if d.abs() > worst.abs() {
+                (worst, at) = (d, t2[k]);
+            }
+        }
+    }
+    let root = |r: &RunResult| {
+        column(r, "driven.root_stress_pa")
+            .into_iter()
+            .fold(0.0, f64::max)
+    };
+    let (root3, root2) = (root(&solid), root(&plane));
+    let factor = profile_number(&solid, "face_load_factor");
+    println!(
+        "plane strain in 3D against 2D: contact force per metre over {rows} rows, largest deviation {:+.2}% at \
+         {:.2} us; driven root stress peak {:.2} against {:.2} MPa ({:+.2}%); face load factor {factor:.4}",
+        100.0 * worst,
+        at * 1e6,
+        root3 * 1e-6,
+        root2 * 1e-6,
+        100.0 * (root3 / root2 - 1.0)
+    );
+    assert!(rows > 100 && worst.abs() < 0.03, "{worst} at {at}");
+    assert!((root3 / root2 - 1.0).abs() < 0.05, "{root3} vs {root2}");
+    assert!(factor <= 1.01, "{factor}");
+}
+
 /// The face width's own keys: malformed values and 3D-only keys in a 2D case exit with code 2, naming the key,
 /// and nothing is written.
 #[test]
@@ -124,6 +196,22 @@ fn face_width_keys_in_bad_form_are_refused_naming_the_key() {
             ],
             "gear_pair.driven.crowning",
         ),
+        (
+            vec![
+                three_d,
+                "gear_pair.faces=\"plane_strain\"",
+                "gear_pair.misalignment=20e-6",
+            ],
+            "gear_pair.misalignment",
+        ),
+        (
+            vec![
+                three_d,
+                "gear_pair.faces=\"plane_strain\"",
+                "gear_pair.driven.crowning=5e-6",
+            ],
+            "gear_pair.driven.crowning",
+        ),
         (vec!["gear_pair.faces=\"plane_strain\""], "gear_pair.faces"),
         (vec!["gear_pair.misalignment=0"], "gear_pair.misalignment"),
         (
@@ -148,11 +236,12 @@ fn face_width_keys_in_bad_form_are_refused_naming_the_key() {
     // Accepted in 3D.
     let ok = [
         three_d,
-        "gear_pair.faces=\"plane_strain\"",
         "gear_pair.misalignment=20e-6",
         "gear_pair.driver.crowning=5e-6",
     ];
     assert!(Case::from_toml("", "ok", &ok.map(String::from)).is_ok());
+    let plane_strain = [three_d, "gear_pair.faces=\"plane_strain\""];
+    assert!(Case::from_toml("", "ok", &plane_strain.map(String::from)).is_ok());
 }
 
 /// The face-width study at reduced size: a 4 mm face (10 layers) at 240 rpm over 0-3 us, the profile (and face

@@ -165,7 +165,10 @@ fn plate_settings(dx: f64) -> SolverSettings {
 
 fn tl_plate(layers: usize, periods: f64, hourglass: f64) -> PlateRun {
     let (body, dx) = plate_body(layers);
-    let tl = TlSettings { hourglass };
+    let tl = TlSettings {
+        hourglass,
+        ..TlSettings::default()
+    };
     let sim = Tl::new(plate_settings(dx), vec![body], tl).unwrap();
     let energy =
         |s: &Tl| body_stats(s)[0].kinetic_energy + s.strain_energy()[0] + s.hourglass_energy()[0];

@@ -155,7 +155,10 @@ fn damaged_or_foreign_tl_checkpoints_are_refused() {
     )
     .unwrap();
     assert!(TlCheckpoint::<2>::from_bytes(&ul.checkpoint().to_bytes()).is_err());
-    let mut other = tl_solver_with(TlSettings { hourglass: 2.0 });
+    let mut other = tl_solver_with(TlSettings {
+        hourglass: 2.0,
+        ..TlSettings::default()
+    });
     let ck = TlCheckpoint::from_bytes(&bytes).unwrap();
     assert!(matches!(
         other.restore(ck),

@@ -59,7 +59,10 @@ fn stress_force_is_the_negative_gradient_of_the_strain_energy() {
     let body = block("b", [0.0, 0.0], 5, 4, DX, [0.0; 2]);
     let mut settings = SolverSettings::paper(DX);
     settings.viscosity = None;
-    let tl = TlSettings { hourglass: 0.0 };
+    let tl = TlSettings {
+        hourglass: 0.0,
+        ..TlSettings::default()
+    };
     let mut solver = Tl::new(settings, vec![body], tl).unwrap();
     let wobble = |x: &Vector<2>| {
         let k = (x[0] / DX * 7.0 + x[1] / DX * 3.0).sin();
@@ -349,7 +352,10 @@ fn equal_block_impact_through_penalty_contact() {
         100.0 * rec.energy_deviation
     );
     assert!((rec.traction / expected - 1.0).abs() < 0.05);
-    let conservative = TlSettings { hourglass: 0.0 };
+    let conservative = TlSettings {
+        hourglass: 0.0,
+        ..TlSettings::default()
+    };
     plain.contact = Contact::new(PenaltySettings {
         damping: 0.0,
         ..PenaltySettings::default()

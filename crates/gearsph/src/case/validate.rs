@@ -378,6 +378,15 @@ fn gear_pair(c: &mut Checker, g: &GearPairSpec) {
             value,
             ">= 0 and finite (m)",
         );
+        // Plane strain joins the end planes as in a gear that goes on along its axis: the model must be the
+        // same all along the face.
+        c.require(
+            g.faces != Faces::PlaneStrain || value == 0.0,
+            key,
+            value,
+            "0 with gear_pair.faces = \"plane_strain\" (a slice of a gear that is the same all along its \
+             face; misalignment and crowning vary along it: use faces = \"free\")",
+        );
     }
     c.positive("gear_pair.rim", g.rim, "in modules");
     c.positive("gear_pair.hold_depth", g.hold_depth, "in dx");

@@ -355,6 +355,7 @@ fn report_section(
     s.push_str(&report_text(runs));
     let f = relative_to(root, figures);
     let _ = writeln!(s, "\nFigures: `{f}/max_stress_vs_time.png` (Fig. 7), `{f}/von_mises_waves.png` (Fig. 8), `{f}/fields_10us.png` (Fig. 9), `{f}/profile_10us.png` (Fig. 10).");
+    s.push_str(&face_load_text(runs, &f));
     let fig9 = match field_scale {
         FieldScale::Shared => "Fig. 9's three speeds share one per quantity",
         FieldScale::PerPanel => "each panel of Fig. 9 has its own",
@@ -367,6 +368,45 @@ fn report_section(
          {fig9}.\n",
         ordinal(SCALE_PERCENTILE)
     );
+    s
+}
+
+/// In 3D, the load along the face width at each profile time: each speed's face load factor (ISO 6336-1's
+/// K_H-beta: the largest over the mean line load) and the contact's force-weighted axial position, and the
+/// figure. Empty in 2D.
+fn face_load_text(runs: &[(String, &RunResult)], figures: &str) -> String {
+    let Some((_, first)) = runs.first() else {
+        return String::new();
+    };
+    let mut s = String::new();
+    for (k, p) in first.profiles.iter().enumerate() {
+        if p.face_load.is_none() {
+            continue;
+        }
+        let t = crate::output::format_us(p.time);
+        let _ = writeln!(
+            s,
+            "\nLoad along the face width at {t} us (`{figures}/face_load_{t}us.png`):\n\n| speed | face load factor | \
+             contact centroid z [mm] | line load at mid face [N/mm] |\n|---|---|---|---|"
+        );
+        for (label, r) in runs {
+            let Some(f) = r.profiles.get(k).and_then(|p| p.face_load.as_ref()) else {
+                continue;
+            };
+            let mid = f
+                .line_load
+                .get(f.line_load.len() / 2)
+                .copied()
+                .unwrap_or(f64::NAN);
+            let _ = writeln!(
+                s,
+                "| {label} | {:.3} | {:.3} | {:.1} |",
+                f.factor(),
+                f.centroid_z() * 1e3,
+                mid * 1e-3
+            );
+        }
+    }
     s
 }
 

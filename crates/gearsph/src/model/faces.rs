@@ -48,7 +48,7 @@ fn crown<const D: usize>(body: &mut BodySetup<D>, c: f64, face_width: f64) {
 
 /// Tilts the driven gear rigidly by F_beta / b about the normal of the plane of action, through the contact point
 /// on the end face of smallest z: the gap along the line of action grows from 0 there to `misalignment` at the
-/// other end face. Positions, contact-surface offsets and normals turn together (before a hub is mounted: a
+/// other end face. Positions, contact-surface offsets (carried ones too) and normals turn together (before a hub is mounted: a
 /// driven gear on its axis then turns about the z axis through its centre, a gear tilted on its shaft).
 fn tilt<const D: usize>(
     body: &mut BodySetup<D>,
@@ -74,7 +74,8 @@ fn tilt<const D: usize>(
     }
     let as_array = |v: &Vector<D>| [v[0], v[1], v[2]];
     for mesh in &mut body.contact_mesh {
-        for v in mesh.offsets.iter_mut().chain(mesh.normals.iter_mut()) {
+        let vectors = mesh.offsets.iter_mut().chain(&mut mesh.carried_offsets);
+        for v in vectors.chain(mesh.normals.iter_mut()) {
             let r = turn(as_array(v));
             for k in 0..3 {
                 v[k] = r[k];

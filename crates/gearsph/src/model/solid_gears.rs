@@ -54,6 +54,13 @@ fn contact_mesh<const D: usize>(
                 vector::<D>(&[q[0] - x[0], q[1] - x[1], q[2] - x[2]])
             })
             .collect(),
+        carried_offsets: kept
+            .iter()
+            .map(|&v| {
+                let (q, x) = (m.carried[v], e.positions[m.particles[v]]);
+                vector::<D>(&[q[0] - x[0], q[1] - x[1], q[2] - x[2]])
+            })
+            .collect(),
         normals: kept
             .iter()
             .map(|&v| {

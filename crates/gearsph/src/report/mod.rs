@@ -1,4 +1,5 @@
-//! Figures and reports: the paper's Figs. 7-10 for one run, and the three-speed study of `gearsph reproduce`.
+//! Figures and reports: the paper's Figs. 7-10 for one run (and, in 3D, the load along the face width), and the
+//! three-speed study of `gearsph reproduce`.
 //! The field figures (Figs. 8 and 9) are in `fields.rs`, the gears' outlines they are drawn over in
 //! `outlines.rs`.
 
@@ -115,6 +116,44 @@ pub fn profile_plot(
     )
 }
 
+/// The load along the face width of 3D gear runs at one profile time: each run's line load against the axial
+/// position (the face-width study's figure; runs without a face load are left out). Nothing is drawn when none
+/// has one.
+pub fn face_load_plot(path: &Path, runs: &[(String, &Profile)]) -> AppResult<()> {
+    let series: Vec<Series> = runs
+        .iter()
+        .filter_map(|(label, p)| {
+            let f = p.face_load.as_ref()?;
+            Some(Series {
+                label: match label.is_empty() {
+                    true => format!("face load factor {:.3}", f.factor()),
+                    false => format!("{label}, face load factor {:.3}", f.factor()),
+                },
+                x: f.z.iter().map(|z| z * 1e3).collect(),
+                // N/m to N/mm, the unit of ISO 6336's line loads.
+                y: f.line_load.iter().map(|w| w * 1e-3).collect(),
+            })
+        })
+        .collect();
+    if series.is_empty() {
+        return Ok(());
+    }
+    let t = runs.first().map(|r| r.1.time).unwrap_or(0.0);
+    plot_lines(
+        path,
+        &LinePlot {
+            title: format!(
+                "Contact load along the face width at t = {} us",
+                format_us(t)
+            ),
+            x_label: "axial position z [mm]".into(),
+            y_label: "line load on the driven gear [N/mm]".into(),
+            series,
+            vlines: vec![(0.0, "mid face".to_string())],
+        },
+    )
+}
+
 /// The figures of one run, in `dir`: Figs. 7 and 10, and the field figures Figs. 8 and 9 (each quantity of Fig.
 /// 9 on its own scale, Fig. 8 on one for all its panels). The gears' outlines come from the case.toml that the
 /// run wrote in the directory above `dir` before its figures.
@@ -126,6 +165,10 @@ pub fn run_figures(r: &RunResult, dir: &Path) -> AppResult<()> {
             &dir.join(format!("profile_{}us.png", format_us(p.time))),
             &[(String::new(), p)],
             r.driven_pitch_radius,
+        )?;
+        face_load_plot(
+            &dir.join(format!("face_load_{}us.png", format_us(p.time))),
+            &[(String::new(), p)],
         )?;
     }
     if r.frames.is_empty() {
@@ -186,6 +229,10 @@ pub fn study_figures(runs: &[StudyRun], dir: &Path, scale: FieldScale) -> AppRes
             &dir.join(format!("profile_{}us.png", format_us(ps[0].1.time))),
             &ps,
             pitch,
+        )?;
+        face_load_plot(
+            &dir.join(format!("face_load_{}us.png", format_us(ps[0].1.time))),
+            &ps,
         )?;
         let t = ps[0].1.time;
         let mut panels = Vec::new();

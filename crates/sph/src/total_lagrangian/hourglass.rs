@@ -138,7 +138,7 @@ impl<'a, const D: usize> HourglassInputs<'a, D> {
                 let mut u = 0.0;
                 for p in pairs.of(i) {
                     let j = p.j as usize;
-                    let x_ji = self.reference[j] - self.reference[i];
+                    let x_ji = pairs.reference_offset(self.reference, i, p);
                     let gamma = self.deviation(i, j, &x_ji);
                     let cg = gamma * self.coefficient(i, p);
                     g += cg * x_ji.transpose();

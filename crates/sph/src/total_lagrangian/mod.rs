@@ -27,6 +27,7 @@ pub mod consistency;
 pub mod deformation;
 pub mod forces;
 pub mod hourglass;
+mod periodic;
 pub mod reference;
 pub mod settings;
 mod static_contact;
@@ -46,7 +47,7 @@ use forces::{internal_accelerations, ForceMatrices, TlForceInputs, TlForceSettin
 use hourglass::{corrected_gradient_sums, HourglassInputs, HourglassMoments};
 use rayon::prelude::*;
 use reference::{reference_corrections, ReferencePairs};
-use settings::check_tl_settings;
+use settings::{check_periodic_along_z, check_tl_settings};
 pub use settings::{TlSettings, DEFAULT_HOURGLASS};
 use std::marker::PhantomData;
 
@@ -125,8 +126,19 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
                 .clock
                 .set_floor_from(setup.sound_speed.iter().cloned().fold(0.0, Real::max));
         }
-        let pairs =
-            ReferencePairs::build::<K>(&reference, &setup.particles.body, &volume0, &smoothing);
+        let body = &setup.particles.body;
+        let pairs = match tl.periodic_along_z {
+            None => ReferencePairs::build::<K>(&reference, body, &volume0, &smoothing),
+            Some(period) => {
+                let (lo, hi) = reference
+                    .iter()
+                    .fold((Real::INFINITY, -Real::INFINITY), |(a, b), x| {
+                        (a.min(x[D - 1]), b.max(x[D - 1]))
+                    });
+                check_periodic_along_z(period, D, setup.graded, hi - lo, K::SUPPORT * h)?;
+                ReferencePairs::build_periodic::<K>(&reference, body, &volume0, h, period)
+            }
+        };
         let correction = reference_corrections(&reference, &volume0, &pairs);
         let gradient_sum = corrected_gradient_sums(&volume0, &pairs, &correction);
         let consistency = match setup.graded {

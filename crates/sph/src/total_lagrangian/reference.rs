@@ -17,6 +17,9 @@ use rayon::prelude::*;
 pub struct ReferencePair<const D: usize> {
     /// The neighbour j.
     pub j: u32,
+    /// The periodic image of j that the pair reaches: `X_j + image * period e_z` ([`ReferencePairs::period`]);
+    /// 0 without periodicity.
+    pub image: i8,
     /// `g_ij = grad_X W(X_i - X_j, h)`, uncorrected, 1/m^(D+1).
     pub grad_w: Vector<D>,
     /// `V0_i V0_j W(|X_i - X_j|, h) / |X_i - X_j|^2`, m^(D-2): the pair's hourglass-control weight
@@ -30,6 +33,7 @@ pub struct ReferencePair<const D: usize> {
 pub struct ReferencePairs<const D: usize> {
     offsets: Vec<usize>,
     pairs: Vec<ReferencePair<D>>,
+    period: Real,
 }
 
 impl<const D: usize> ReferencePairs<D> {
@@ -64,26 +68,96 @@ impl<const D: usize> ReferencePairs<D> {
                     .iter()
                     .copied()
                     .filter(|&j| body[j as usize] == body[i])
-                    .map(|j| {
-                        let x_ij = reference[i] - reference[j as usize];
-                        let r = x_ij.norm();
-                        let h_ij = 0.5 * (h[i] + h[j as usize]);
-                        ReferencePair {
-                            j,
-                            grad_w: x_ij * (K::dw_dr::<D>(r, h_ij) / r),
-                            hourglass_weight: volume[i] * volume[j as usize] * K::w::<D>(r, h_ij)
-                                / (r * r),
-                        }
+                    .map(|j| pair::<K, D>(i, j, 0, reference[i] - reference[j as usize], volume, h))
+                    .collect()
+            })
+            .collect();
+        Self::from_rows(per_particle, 0.0)
+    }
+
+    /// [`Self::build`] for uniform particles whose neighbourhoods wrap along z with `period`: particle j is
+    /// also found at `X_j + k period e_z` for every whole k, so that the planes z0 and z0 + period are one
+    /// (a slice of a body that is the same all along z, as plane strain takes it). Every image within the
+    /// support is a pair of its own, the particle's own images included when the period is shorter than the
+    /// support. Rows are in rising (j, image).
+    pub fn build_periodic<K: Kernel>(
+        reference: &[Vector<D>],
+        body: &[u16],
+        volume: &[Real],
+        h: Real,
+        period: Real,
+    ) -> Self {
+        let rows = super::periodic::periodic_rows(reference, K::SUPPORT * h, period);
+        let smoothing = vec![h; reference.len()];
+        let per_particle: Vec<Vec<ReferencePair<D>>> = rows
+            .into_par_iter()
+            .enumerate()
+            .map(|(i, row)| {
+                row.into_iter()
+                    .filter(|&(j, _)| body[j as usize] == body[i])
+                    .map(|(j, image)| {
+                        let mut x_ij = reference[i] - reference[j as usize];
+                        x_ij[D - 1] -= Real::from(image) * period;
+                        pair::<K, D>(i, j, image, x_ij, volume, &smoothing)
                     })
                     .collect()
             })
             .collect();
+        Self::from_rows(per_particle, period)
+    }
+
+    fn from_rows(per_particle: Vec<Vec<ReferencePair<D>>>, period: Real) -> Self {
         let offsets = crate::neighbours::csr_offsets(per_particle.iter().map(Vec::len));
         let mut pairs = Vec::with_capacity(offsets[per_particle.len()]);
         for p in per_particle {
             pairs.extend_from_slice(&p);
         }
-        ReferencePairs { offsets, pairs }
+        ReferencePairs {
+            offsets,
+            pairs,
+            period,
+        }
+    }
+
+    /// The period along z of [`Self::build_periodic`]; 0 when the neighbourhoods do not wrap.
+    pub fn period(&self) -> Real {
+        self.period
+    }
+
+    /// The z shift of pair `p`'s image of j, `image * period`.
+    #[inline]
+    pub fn image_shift(&self, p: &ReferencePair<D>) -> Real {
+        Real::from(p.image) * self.period
+    }
+
+    /// `X_j - X_i` of particle `i`'s pair `p`, to the image of j the pair reaches.
+    #[inline]
+    pub fn reference_offset(
+        &self,
+        reference: &[Vector<D>],
+        i: usize,
+        p: &ReferencePair<D>,
+    ) -> Vector<D> {
+        let mut x_ji = reference[p.j as usize] - reference[i];
+        if p.image != 0 {
+            x_ji[D - 1] += self.image_shift(p);
+        }
+        x_ji
+    }
+
+    /// `x_i - x_j` in the current configuration, to the image of j that pair `p` reaches.
+    #[inline]
+    pub fn current_offset(
+        &self,
+        position: &[Vector<D>],
+        i: usize,
+        p: &ReferencePair<D>,
+    ) -> Vector<D> {
+        let mut x_ij = position[i] - position[p.j as usize];
+        if p.image != 0 {
+            x_ij[D - 1] -= self.image_shift(p);
+        }
+        x_ij
     }
 
     /// The pairs of particle `i`.
@@ -105,6 +179,25 @@ impl<const D: usize> ReferencePairs<D> {
     /// Total number of (directed) pairs.
     pub fn pair_count(&self) -> usize {
         self.pairs.len()
+    }
+}
+
+/// The pair (i, j) to j's image `image` at the reference offset `x_ij = X_i - X_j(image)`.
+fn pair<K: Kernel, const D: usize>(
+    i: usize,
+    j: u32,
+    image: i8,
+    x_ij: Vector<D>,
+    volume: &[Real],
+    h: &[Real],
+) -> ReferencePair<D> {
+    let r = x_ij.norm();
+    let h_ij = 0.5 * (h[i] + h[j as usize]);
+    ReferencePair {
+        j,
+        image,
+        grad_w: x_ij * (K::dw_dr::<D>(r, h_ij) / r),
+        hourglass_weight: volume[i] * volume[j as usize] * K::w::<D>(r, h_ij) / (r * r),
     }
 }
 
@@ -180,8 +273,8 @@ pub fn reference_corrections<const D: usize>(
         .into_par_iter()
         .map(|i| {
             let m = pairs.of(i).iter().fold(Matrix::<D>::zeros(), |m, p| {
-                let j = p.j as usize;
-                m + ((reference[j] - reference[i]) * volume[j]) * p.grad_w.transpose()
+                let x_ji = pairs.reference_offset(reference, i, p);
+                m + (x_ji * volume[p.j as usize]) * p.grad_w.transpose()
             });
             try_inverse(&m, MIN_CORRECTION_DETERMINANT).unwrap_or_else(Matrix::<D>::identity)
         })

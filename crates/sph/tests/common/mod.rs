@@ -244,6 +244,7 @@ pub fn block3_with_surface(
         particles: Vec::new(),
         offsets: Vec::new(),
         normals: Vec::new(),
+        carried_offsets: Vec::new(),
         triangles: Vec::new(),
     };
     let mut vertex_of = |c: [usize; 3], mesh: &mut SurfaceMesh<3>| {
@@ -327,6 +328,7 @@ pub fn spherical_cap(radius: f64, dx: f64, v: f64, half_width: f64, layers: usiz
         particles: Vec::new(),
         offsets: Vec::new(),
         normals: Vec::new(),
+        carried_offsets: Vec::new(),
         triangles: Vec::new(),
     };
     for ring in &rings {

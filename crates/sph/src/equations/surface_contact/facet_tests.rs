@@ -26,6 +26,7 @@ fn flat(x0: Real, step: Real, n: usize, z: Real, below: bool) -> (Vec<V>, Surfac
         particles: (0..n * n).collect(),
         offsets: vec![V::zeros(); n * n],
         normals: vec![normal; n * n],
+        carried_offsets: Vec::new(),
         triangles,
     };
     (pts, mesh)

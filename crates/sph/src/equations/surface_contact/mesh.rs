@@ -16,6 +16,11 @@ pub struct SurfaceMesh<const D: usize> {
     pub particles: Vec<usize>,
     /// Reference vector from each vertex's particle to its surface point, m.
     pub offsets: Vec<Vector<D>>,
+    /// Reference vector from each vertex's particle to the point whose motion the vertex follows, m; empty: the
+    /// surface point itself (`offsets`). A vertex on an end plane half a layer beyond its particle's layer
+    /// follows its layer's point, so that the rows of vertices load the layers of particles evenly (linear
+    /// extrapolation over the half layer overloads the end layers: +38% on a plane-strain slice).
+    pub carried_offsets: Vec<Vector<D>>,
     /// Outward unit normal of the surface at each vertex, reference configuration.
     pub normals: Vec<Vector<D>>,
     /// The triangles, as indices into this mesh's vertices.
@@ -136,6 +141,7 @@ impl<const D: usize> SurfaceContact<D> {
         assert_eq!(D, 3, "triangulated contact surfaces are 3D");
         let mut s = SurfaceContact::<D>::default();
         let mut triangles = Vec::new();
+        let mut carried = Vec::new();
         for (b, body_meshes) in meshes.iter().enumerate() {
             for mesh in body_meshes {
                 let first = s.particle.len() as u32;
@@ -144,11 +150,12 @@ impl<const D: usize> SurfaceContact<D> {
                     s.body.push(b as u16);
                     s.offset0.push(mesh.offsets[k]);
                     s.normal0.push(mesh.normals[k].normalize());
+                    carried.push(*mesh.carried_offsets.get(k).unwrap_or(&mesh.offsets[k]));
                 }
                 triangles.extend(mesh.triangles.iter().map(|t| t.map(|v| first + v as u32)));
             }
         }
-        s.set_up_vertices(reference, spacing, carriers);
+        s.set_up_vertices(reference, spacing, &carried, carriers);
         s.facets = Facets::new(triangles, s.particle.len());
         s.area = vec![0.0; s.particle.len()];
         for t in &s.facets.triangles {

@@ -200,7 +200,8 @@ impl<const D: usize> SurfaceContact<D> {
                 }
             }
         }
-        s.set_up_vertices(reference, spacing, carriers);
+        let carried = s.offset0.clone();
+        s.set_up_vertices(reference, spacing, &carried, carriers);
         let n = s.particle.len();
         s.area = (0..n)
             .map(|v| {
@@ -222,11 +223,13 @@ impl<const D: usize> SurfaceContact<D> {
     }
 
     /// Sets the vertices' reference and current geometry, spacings, carriers and zero state from the vertices'
-    /// particles, offsets and normals pushed so far.
+    /// particles, offsets and normals pushed so far; `carried[v]` is the offset of the point whose motion vertex
+    /// `v` follows.
     fn set_up_vertices(
         &mut self,
         reference: &[Vector<D>],
         spacing: &[Real],
+        carried: &[Vector<D>],
         carriers: impl Fn(usize, &Vector<D>) -> Vec<(u32, Real)>,
     ) {
         let s = self;
@@ -239,7 +242,7 @@ impl<const D: usize> SurfaceContact<D> {
         for v in 0..n {
             s.carrier_start.push(s.carriers.len() as u32);
             s.carriers
-                .extend(carriers(s.particle[v] as usize, &s.offset0[v]));
+                .extend(carriers(s.particle[v] as usize, &carried[v]));
         }
         s.carrier_start.push(s.carriers.len() as u32);
         s.normal = s.normal0.clone();
