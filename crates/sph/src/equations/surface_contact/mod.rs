@@ -239,10 +239,9 @@ impl<const D: usize> SurfaceContact<D> {
             .collect();
         s.reference = s.position.clone();
         s.spacing = s.particle.iter().map(|&p| spacing[p as usize]).collect();
-        for v in 0..n {
+        for (&p, d) in s.particle.iter().zip(carried) {
             s.carrier_start.push(s.carriers.len() as u32);
-            s.carriers
-                .extend(carriers(s.particle[v] as usize, &carried[v]));
+            s.carriers.extend(carriers(p as usize, d));
         }
         s.carrier_start.push(s.carriers.len() as u32);
         s.normal = s.normal0.clone();
