@@ -301,3 +301,64 @@ fn energy_is_conserved_through_a_surface_contact_3d() {
     assert!(touched && apart);
     assert!(worst < 0.015, "{worst}");
 }
+
+/// `cap` mirrored through the plane z = 0 and moved by `shift`: its lowest point becomes its highest.
+fn mirrored(mut cap: sph::BodySetup<3>, shift: Vector<3>) -> sph::BodySetup<3> {
+    let flip = |v: &mut Vector<3>| v[2] = -v[2];
+    for x in &mut cap.positions {
+        flip(x);
+        *x += shift;
+    }
+    cap.velocities.iter_mut().for_each(flip);
+    for mesh in &mut cap.contact_mesh {
+        mesh.offsets.iter_mut().for_each(flip);
+        mesh.normals.iter_mut().for_each(flip);
+    }
+    cap
+}
+
+/// With viscosity, contact damping and friction off, two like spherical caps (sphere radius 20 dx, 10 dx wide, 6
+/// layers) meeting off-centre (axes 6 dx apart: the contact normal leans 8.6 degrees, and the surfaces slide over
+/// each other) at 2 x 2 m/s should keep kinetic + strain + hourglass + contact energy within 0.5% of its initial
+/// value over 6 us of contact.
+///
+/// It does not yet: measured 3.32%. The reactions are spread over the image of the slave vertex's cell while its
+/// gap is the closest point's, and a sliding contact does work through the difference: with the reactions at the
+/// closest point (barycentric) the deviation is 0.0005% here and 0.12% on the boxes above, but the patch test's
+/// pressure then departs 21% from uniform; spreading the image with its centroid moved to the closest point gives
+/// 3.88% here (0.58% on the boxes). docs/surface-contact.md, "Limits". Run it with `--ignored`.
+#[test]
+#[ignore = "fails: 3.32% (0.5% asked); the spread reactions are not the gradient of the contact energy"]
+fn energy_is_conserved_through_a_sliding_off_centre_contact_3d() {
+    let mut settings = surface_settings(DX, 0.0, 0.0);
+    settings.viscosity = None;
+    let (radius, half_width, layers) = (20.0 * DX, 10.0 * DX, 6);
+    let upper = common::spherical_cap(radius, DX, 2.0, half_width, layers);
+    let lower = mirrored(
+        common::spherical_cap(radius, DX, 2.0, half_width, layers),
+        // The spheres touch when their centres are 2 R apart: 0.4525 dx higher than the mirror image; start
+        // just short of it.
+        Vector::<3>::new(6.0 * DX, 0.0, 0.45 * DX),
+    );
+    let mut solver = Tl3::new(settings, vec![lower, upper], TlSettings::default()).unwrap();
+    let e0 = total_energy(&solver);
+    let (mut worst, mut touched, mut sideways): (f64, bool, f64) = (0.0, false, 0.0);
+    while solver.time() < 6e-6 && !(touched && solver.contact_energy() == 0.0) {
+        solver.step().unwrap();
+        touched |= solver.contact_energy() > 0.0;
+        worst = worst.max((total_energy(&solver) / e0 - 1.0).abs());
+        sideways = sideways.max(
+            solver.contact_forces()[0][0].abs() / solver.contact_forces()[0].norm().max(1e-300),
+        );
+    }
+    let apart = solver.contact_energy() == 0.0;
+    println!(
+        "3D caps off-centre: largest energy deviation {:.4}% (touched {touched}, apart {apart} at {:.3} us; \
+         largest sideways share of the contact force {sideways:.3})",
+        100.0 * worst,
+        solver.time() * 1e6
+    );
+    assert!(touched);
+    assert!(sideways > 0.1, "{sideways}");
+    assert!(worst < 0.005, "{worst}");
+}
