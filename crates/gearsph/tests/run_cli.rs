@@ -169,6 +169,54 @@ fn bad_input_exits_with_code_2() {
     );
 }
 
+/// `reproduce --3d` (a 1.6 mm face, 0-3 us) with the recommended scheme writes the load along the face: the figure
+/// and report.md's table, one row per speed. The impact is linear in the speed, so the face load factor is the same
+/// at every speed (within 1e-3) and the line load at mid face scales with it (within 2%).
+#[test]
+fn reproduce_in_3d_reports_the_load_along_the_face() {
+    let out = temp_dir("run", "reproduce-3d");
+    let code = run_lib(&[
+        "reproduce",
+        "--3d",
+        "--scheme",
+        "recommended",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "gear_pair.face_width=1.6e-3",
+        "--set",
+        "solver.end_time=3e-6",
+        "--set",
+        "output.profile_times=[3e-6]",
+    ]);
+    assert_eq!(code, 0);
+    assert!(out.join("recommended/figures/face_load_3us.png").is_file());
+    assert!(out.join("recommended/paper-240rpm/face_load_3us.csv").is_file());
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("`recommended/figures/face_load_3us.png`"), "{report}");
+    assert!(report.contains("peak contact force [N]"), "{report}");
+    let table = &report[report.find("Load along the face width").expect("no face-load table")..];
+    let rows: Vec<Vec<f64>> = table
+        .lines()
+        .take_while(|l| !l.starts_with("The field figures"))
+        .filter(|l| l.starts_with("| ") && l.contains(" rpm |"))
+        .map(|l| {
+            l.split('|')
+                .skip(2)
+                .take(3)
+                .map(|c| c.trim().parse::<f64>().unwrap())
+                .collect()
+        })
+        .collect();
+    assert_eq!(rows.len(), 3, "{report}");
+    println!("face load rows (factor, centroid mm, mid-face N/mm): {rows:?}");
+    for (k, ratio) in [(1, 2.0), (2, 4.0)] {
+        assert!((rows[k][0] / rows[0][0] - 1.0).abs() < 1e-3, "{rows:?}");
+        assert!((rows[k][2] / (ratio * rows[0][2]) - 1.0).abs() < 0.02, "{rows:?}");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
 /// `reproduce` (coarse and short through `--set`) runs both schemes at the three speeds and writes each run's
 /// outputs, each scheme's overlaid figures and one report with a section per scheme, and the impact on axes.
 #[test]

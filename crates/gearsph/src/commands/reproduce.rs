@@ -406,6 +406,7 @@ fn face_load_text(runs: &[(String, &RunResult)], figures: &str) -> String {
                 mid * 1e-3
             );
         }
+        s.push('\n');
     }
     s
 }
@@ -429,7 +430,12 @@ fn gear_pair_line(runs: &[(String, &RunResult)]) -> String {
 
 fn report_text(runs: &[(String, &RunResult)]) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "| speed | particles | steps | peak von Mises [MPa] | at [us] | peak contact force [N/m] | profile max [MPa] | at radius [mm] | distance from pitch circle [mm] |");
+    // 2D forces are per metre of face width, 3D ones totals.
+    let three_d = runs
+        .first()
+        .is_some_and(|r| r.1.summary["dimension"].as_u64() == Some(3));
+    let force_unit = if three_d { "N" } else { "N/m" };
+    let _ = writeln!(s, "| speed | particles | steps | peak von Mises [MPa] | at [us] | peak contact force [{force_unit}] | profile max [MPa] | at radius [mm] | distance from pitch circle [mm] |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
     let base = runs.first().map(|r| {
         r.1.summary["peak_von_mises_pa"]
