@@ -86,6 +86,71 @@ fn energy_of_gears_on_axes_balances_the_work_of_the_torques() {
     );
 }
 
+/// The energy balance of [`energy_of_gears_on_axes_balances_the_work_of_the_torques`] in 3D, free faces: 3-tooth
+/// sectors over a 1.6 mm face (4 layers) at 0.4 mm, torques of the 2D test times the face width. Reported, and held
+/// to the 2D test's 2% of the largest stored energy (`--ignored`: 17 600 particles through 25 us).
+#[test]
+#[ignore]
+fn energy_of_gears_on_axes_in_3d_balances_the_work_of_the_torques() {
+    let face = 1.6e-3;
+    let width = format!("gear_pair.face_width={face}");
+    let (t1, t2) = (
+        format!("gear_pair.driver.torque={}", 400.0 * face),
+        format!("gear_pair.driven.torque={}", 300.0 * face),
+    );
+    let case = axes_case(&[
+        COARSE,
+        "domain.dimension=3",
+        width.as_str(),
+        "solver.artificial_viscosity.alpha=0",
+        "solver.artificial_viscosity.beta=0",
+        "solver.penalty.damping=0",
+        "solver.friction=0",
+        "gear_pair.teeth=3",
+        t1.as_str(),
+        t2.as_str(),
+    ]);
+    let m = model::build::<3>(&case).unwrap();
+    let mut s = TotalLagrangianSolver::<CubicSpline, 3>::new(
+        m.settings.clone(),
+        m.bodies.clone(),
+        m.total_lagrangian.unwrap(),
+    )
+    .unwrap();
+    let energy = |s: &TotalLagrangianSolver<CubicSpline, 3>| {
+        let p = s.particles();
+        let kinetic: f64 = (0..p.len())
+            .map(|i| 0.5 * p.mass[i] * p.velocity[i].norm_squared())
+            .sum();
+        let hubs = s.hubs();
+        let lumped: f64 = hubs.iter().map(|h| h.lumped_kinetic_energy()).sum();
+        let work: f64 = hubs.iter().map(|h| h.state().work).sum();
+        let stored = s.strain_energy().iter().sum::<f64>()
+            + s.hourglass_energy().iter().sum::<f64>()
+            + s.contact_energy();
+        (kinetic + lumped + stored, work, stored)
+    };
+    let (e0, _, _) = energy(&s);
+    let (mut worst, mut most_stored) = (0.0_f64, 0.0_f64);
+    while s.time() < 25e-6 {
+        s.step().unwrap();
+        let (e, work, stored) = energy(&s);
+        worst = worst.max((e - e0 - work).abs());
+        most_stored = most_stored.max(stored);
+    }
+    println!(
+        "gears on axes in 3D, 25 us: initial energy {e0:.4e} J, largest stored {most_stored:.4e} J; largest \
+         deviation of the balance {worst:.4e} J: {:.4}% of the initial energy, {:.4}% of the largest stored",
+        100.0 * worst / e0,
+        100.0 * worst / most_stored
+    );
+    assert!(most_stored > 1e-3 * e0, "the impact must strain the gears");
+    assert!(
+        worst < 0.02 * most_stored,
+        "{worst} J of {most_stored} J stored"
+    );
+}
+
 /// A run of gears on their axes stopped at 3 us and resumed from its checkpoint ends with the history of the
 /// uninterrupted run, byte for byte.
 #[test]

@@ -191,11 +191,18 @@ fn reproduce_in_3d_reports_the_load_along_the_face() {
     ]);
     assert_eq!(code, 0);
     assert!(out.join("recommended/figures/face_load_3us.png").is_file());
-    assert!(out.join("recommended/paper-240rpm/face_load_3us.csv").is_file());
+    assert!(out
+        .join("recommended/paper-240rpm/face_load_3us.csv")
+        .is_file());
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
-    assert!(report.contains("`recommended/figures/face_load_3us.png`"), "{report}");
+    assert!(
+        report.contains("`recommended/figures/face_load_3us.png`"),
+        "{report}"
+    );
     assert!(report.contains("peak contact force [N]"), "{report}");
-    let table = &report[report.find("Load along the face width").expect("no face-load table")..];
+    let table = &report[report
+        .find("Load along the face width")
+        .expect("no face-load table")..];
     let rows: Vec<Vec<f64>> = table
         .lines()
         .take_while(|l| !l.starts_with("The field figures"))
@@ -212,7 +219,10 @@ fn reproduce_in_3d_reports_the_load_along_the_face() {
     println!("face load rows (factor, centroid mm, mid-face N/mm): {rows:?}");
     for (k, ratio) in [(1, 2.0), (2, 4.0)] {
         assert!((rows[k][0] / rows[0][0] - 1.0).abs() < 1e-3, "{rows:?}");
-        assert!((rows[k][2] / (ratio * rows[0][2]) - 1.0).abs() < 0.02, "{rows:?}");
+        assert!(
+            (rows[k][2] / (ratio * rows[0][2]) - 1.0).abs() < 0.02,
+            "{rows:?}"
+        );
     }
     let _ = std::fs::remove_dir_all(&out);
 }
