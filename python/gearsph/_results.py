@@ -98,6 +98,14 @@ class Result:
         entries = self.summary.get("profiles") or []
         return _concat_profiles([(p["time_s"], read_table(self.out / p["file"])) for p in entries])
 
+    @property
+    def face_loads(self) -> Any:
+        """3D gear runs: every ``face_load_<t>us.csv`` (the contact load along the face width: ``z_m``,
+        ``line_load_n_per_m``, ``contact_radius_driven_m``) in one table, with the profile's time first
+        (``time_s``); empty where the run wrote none (2D)."""
+        entries = [p for p in self.summary.get("profiles") or [] if p.get("face_load_file")]
+        return _concat_profiles([(p["time_s"], read_table(self.out / p["face_load_file"])) for p in entries])
+
     def snapshot_times(self) -> list[float]:
         """The times of the snapshots in snapshots.pvd, s."""
         return [t for t, _ in self._snapshots()]

@@ -120,3 +120,29 @@ def test_profiles_are_the_profile_files_with_their_times(tmp_path):
         rows = profiles[profiles["time_s"] == entry["time_s"]].drop(columns="time_s").reset_index(drop=True)
         assert rows.equals(gearsph._results.read_table(tmp_path / "r" / entry["file"]))
         assert rows["von_mises_pa"].max() == entry["max_von_mises_pa"]
+
+
+def test_face_loads_are_the_face_load_files_with_their_times(tmp_path):
+    """A 3D gear run (1.6 mm face, 0-0.6 us): the face loads are its face_load files, and their load-weighted
+    axial position is the summary's contact centroid; a 2D run has none."""
+    case = (gearsph.Case.embedded("paper-60rpm-3d").set("gear_pair.face_width", 1.6e-3)
+            .set("gear_pair.driver.speed_rpm", 240).set("solver.end_time", 0.6e-6)
+            .set("output.profile_times", [0.3e-6, 0.6e-6]).set("output.snapshot_interval", 1.0))
+    r = gearsph.run(case, out=tmp_path / "r", progress=False, figures=False)
+    loads = r.face_loads
+    assert sorted(set(loads["time_s"])) == [0.3e-6, 0.6e-6]
+    for entry in r.summary["profiles"]:
+        rows = loads[loads["time_s"] == entry["time_s"]].drop(columns="time_s").reset_index(drop=True)
+        assert rows.equals(gearsph._results.read_table(tmp_path / "r" / entry["face_load_file"]))
+        # Each slice reaches half-way to the next rows: its width from the rows' z.
+        z = rows["z_m"].to_numpy()
+        width = 0.5 * (np.append(z[1:], z[-1]) - np.insert(z[:-1], 0, z[0]))
+        load = rows["line_load_n_per_m"].to_numpy() * width
+        assert load.sum() > 0
+        centroid = (z * load).sum() / load.sum()
+        assert centroid == pytest.approx(entry["face_load_centroid_z_m"], abs=1e-9)
+        assert rows["line_load_n_per_m"].max() / (load.sum() / width.sum()) == pytest.approx(
+            entry["face_load_factor"], rel=1e-9)
+    plane = gearsph.run(gearsph.Case.embedded("block-impact").set("solver.end_time", 0.2e-6),
+                        out=tmp_path / "p", progress=False, figures=False)
+    assert len(plane.face_loads) == 0
