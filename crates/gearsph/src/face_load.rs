@@ -10,6 +10,15 @@ use sph::{Simulation, Vector};
 /// The driven gear's body index.
 const DRIVEN: u16 = 1;
 
+/// The index of the row of rising `rows` (non-empty) nearest to `z`.
+fn nearest_row(rows: &[f64], z: f64) -> usize {
+    let above = rows.partition_point(|&r| r < z).min(rows.len() - 1);
+    match above > 0 && z - rows[above - 1] < rows[above] - z {
+        true => above - 1,
+        false => above,
+    }
+}
+
 /// The contact on the driven gear along the face.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FaceLoad {
@@ -40,16 +49,6 @@ impl FaceLoad {
         let width: Vec<f64> = (0..n)
             .map(|k| 0.5 * (z[(k + 1).min(n - 1)] - z[k.saturating_sub(1)]))
             .collect();
-        // The nearest row: vertices keep the z of their row but for the driven gear's tilt (a few microns).
-        let row_of = |zv: f64| -> usize {
-            let mut best = 0;
-            for k in 1..n {
-                if (z[k] - zv).abs() < (z[best] - zv).abs() {
-                    best = k;
-                }
-            }
-            best
-        };
         let centre = gear.placement.driven.centre;
         let mut force = vec![Vector::<D>::zeros(); n];
         let mut weight = vec![0.0; n];
@@ -59,7 +58,8 @@ impl FaceLoad {
                 continue;
             }
             let y = surfaces.positions()[v];
-            let k = row_of(y[D - 1]);
+            // Vertices keep the z of their row but for the driven gear's tilt (a few microns).
+            let k = nearest_row(&z, y[D - 1]);
             let m = f.norm();
             force[k] += *f;
             weight[k] += m;
@@ -76,6 +76,14 @@ impl FaceLoad {
                 })
                 .collect(),
         })
+    }
+
+    /// The line load of the slice nearest to axial position `z`, N/m (NaN without slices).
+    pub fn line_load_at(&self, z: f64) -> f64 {
+        match self.z.is_empty() {
+            true => f64::NAN,
+            false => self.line_load[nearest_row(&self.z, z)],
+        }
     }
 
     /// The largest over the mean line load (1 for a uniform load; NaN without load).
@@ -149,7 +157,23 @@ pub fn contact_centroid_z<const D: usize>(solver: &impl Simulation<D>) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::FaceLoad;
+    use super::{nearest_row, FaceLoad};
+
+    #[test]
+    fn the_nearest_row_is_found_on_either_side_and_beyond_the_ends() {
+        let rows = [-2.0, -1.5, -0.5, 0.5, 1.5, 2.0];
+        for (z, k) in [
+            (-3.0, 0),
+            (-1.8, 0),
+            (-1.7, 1),
+            (-0.1, 2),
+            (0.1, 3),
+            (1.9, 5),
+            (9.0, 5),
+        ] {
+            assert_eq!(nearest_row(&rows, z), k, "z = {z}");
+        }
+    }
 
     #[test]
     fn factor_and_centroid_of_a_linear_load() {

@@ -23,29 +23,39 @@ fn axes_case(overrides: &[&str]) -> Case {
 /// The coarse model of the CI tests: 0.4 mm spacing (4400 particles).
 const COARSE: &str = "discretization.spacing=0.4e-3";
 
-/// With viscosity and contact damping off, the energy of the pair (kinetic energy of the particles and of the
-/// hubs' lumped inertia, strain, hourglass and contact energy) changes by the work of the driving and load
-/// torques, within 2% of the largest energy stored in the impact (strain, hourglass, contact); 3-tooth sectors.
-#[test]
-fn energy_of_gears_on_axes_balances_the_work_of_the_torques() {
-    let case = axes_case(&[
-        COARSE,
-        "solver.artificial_viscosity.alpha=0",
-        "solver.artificial_viscosity.beta=0",
-        "solver.penalty.damping=0",
-        "solver.friction=0",
-        "gear_pair.teeth=3",
-        "gear_pair.driver.torque=400",
-        "gear_pair.driven.torque=300",
-    ]);
-    let m = model::build::<2>(&case).unwrap();
-    let mut s = TotalLagrangianSolver::<CubicSpline, 2>::new(
+/// The conservative settings of the energy tests: viscosity, contact damping and friction off, 3-tooth sectors.
+const CONSERVATIVE: [&str; 5] = [
+    "solver.artificial_viscosity.alpha=0",
+    "solver.artificial_viscosity.beta=0",
+    "solver.penalty.damping=0",
+    "solver.friction=0",
+    "gear_pair.teeth=3",
+];
+
+/// The energy balance of `case` over 0-25 us: the energy (kinetic energy of the particles and of the hubs'
+/// lumped inertia, strain, hourglass and contact energy) against its initial value plus the torques' work.
+struct EnergyBalance {
+    /// Initial energy, J (J/m in 2D).
+    initial: f64,
+    /// Largest |energy - initial - work|.
+    worst: f64,
+    /// Largest energy stored in the impact (strain, hourglass, contact).
+    most_stored: f64,
+    /// Largest |work of the torques|.
+    most_work: f64,
+    /// Contact force at the end, N (N/m in 2D).
+    final_force: f64,
+}
+
+fn energy_balance<const D: usize>(case: &Case) -> EnergyBalance {
+    let m = model::build::<D>(case).unwrap();
+    let mut s = TotalLagrangianSolver::<CubicSpline, D>::new(
         m.settings.clone(),
         m.bodies.clone(),
         m.total_lagrangian.unwrap(),
     )
     .unwrap();
-    let energy = |s: &TotalLagrangianSolver<CubicSpline, 2>| {
+    let energy = |s: &TotalLagrangianSolver<CubicSpline, D>| {
         let p = s.particles();
         let kinetic: f64 = (0..p.len())
             .map(|i| 0.5 * p.mass[i] * p.velocity[i].norm_squared())
@@ -58,16 +68,43 @@ fn energy_of_gears_on_axes_balances_the_work_of_the_torques() {
             + s.contact_energy();
         (kinetic + lumped + stored, work, stored)
     };
-    let (e0, _, _) = energy(&s);
+    let (initial, _, _) = energy(&s);
     let (mut worst, mut most_stored, mut most_work) = (0.0_f64, 0.0_f64, 0.0_f64);
     while s.time() < 25e-6 {
         s.step().unwrap();
         let (e, work, stored) = energy(&s);
-        worst = worst.max((e - e0 - work).abs());
+        worst = worst.max((e - initial - work).abs());
         most_stored = most_stored.max(stored);
         most_work = most_work.max(work.abs());
     }
-    let f: f64 = s.contact_forces()[0].norm();
+    EnergyBalance {
+        initial,
+        worst,
+        most_stored,
+        most_work,
+        final_force: s.contact_forces()[0].norm(),
+    }
+}
+
+/// With viscosity and contact damping off, the energy of the pair (kinetic energy of the particles and of the
+/// hubs' lumped inertia, strain, hourglass and contact energy) changes by the work of the driving and load
+/// torques, within 2% of the largest energy stored in the impact (strain, hourglass, contact); 3-tooth sectors.
+#[test]
+fn energy_of_gears_on_axes_balances_the_work_of_the_torques() {
+    let mut sets = vec![
+        COARSE,
+        "gear_pair.driver.torque=400",
+        "gear_pair.driven.torque=300",
+    ];
+    sets.extend(CONSERVATIVE);
+    let b = energy_balance::<2>(&axes_case(&sets));
+    let (e0, worst, most_stored, most_work, f) = (
+        b.initial,
+        b.worst,
+        b.most_stored,
+        b.most_work,
+        b.final_force,
+    );
     println!(
         "gears on axes, 25 us: initial energy {e0:.4} J/m, largest stored (strain, hourglass, contact) \
          {most_stored:.4e} J/m, largest |work of the torques| {most_work:.4e} J/m, contact force at the end \
@@ -98,46 +135,16 @@ fn energy_of_gears_on_axes_in_3d_balances_the_work_of_the_torques() {
         format!("gear_pair.driver.torque={}", 400.0 * face),
         format!("gear_pair.driven.torque={}", 300.0 * face),
     );
-    let case = axes_case(&[
+    let mut sets = vec![
         COARSE,
         "domain.dimension=3",
         width.as_str(),
-        "solver.artificial_viscosity.alpha=0",
-        "solver.artificial_viscosity.beta=0",
-        "solver.penalty.damping=0",
-        "solver.friction=0",
-        "gear_pair.teeth=3",
         t1.as_str(),
         t2.as_str(),
-    ]);
-    let m = model::build::<3>(&case).unwrap();
-    let mut s = TotalLagrangianSolver::<CubicSpline, 3>::new(
-        m.settings.clone(),
-        m.bodies.clone(),
-        m.total_lagrangian.unwrap(),
-    )
-    .unwrap();
-    let energy = |s: &TotalLagrangianSolver<CubicSpline, 3>| {
-        let p = s.particles();
-        let kinetic: f64 = (0..p.len())
-            .map(|i| 0.5 * p.mass[i] * p.velocity[i].norm_squared())
-            .sum();
-        let hubs = s.hubs();
-        let lumped: f64 = hubs.iter().map(|h| h.lumped_kinetic_energy()).sum();
-        let work: f64 = hubs.iter().map(|h| h.state().work).sum();
-        let stored = s.strain_energy().iter().sum::<f64>()
-            + s.hourglass_energy().iter().sum::<f64>()
-            + s.contact_energy();
-        (kinetic + lumped + stored, work, stored)
-    };
-    let (e0, _, _) = energy(&s);
-    let (mut worst, mut most_stored) = (0.0_f64, 0.0_f64);
-    while s.time() < 25e-6 {
-        s.step().unwrap();
-        let (e, work, stored) = energy(&s);
-        worst = worst.max((e - e0 - work).abs());
-        most_stored = most_stored.max(stored);
-    }
+    ];
+    sets.extend(CONSERVATIVE);
+    let b = energy_balance::<3>(&axes_case(&sets));
+    let (e0, worst, most_stored) = (b.initial, b.worst, b.most_stored);
     println!(
         "gears on axes in 3D, 25 us: initial energy {e0:.4e} J, largest stored {most_stored:.4e} J; largest \
          deviation of the balance {worst:.4e} J: {:.4}% of the initial energy, {:.4}% of the largest stored",

@@ -393,11 +393,7 @@ fn face_load_text(runs: &[(String, &RunResult)], figures: &str) -> String {
             let Some(f) = r.profiles.get(k).and_then(|p| p.face_load.as_ref()) else {
                 continue;
             };
-            let mid = f
-                .line_load
-                .get(f.line_load.len() / 2)
-                .copied()
-                .unwrap_or(f64::NAN);
+            let mid = f.line_load_at(0.0);
             let _ = writeln!(
                 s,
                 "| {label} | {:.3} | {:.3} | {:.1} |",

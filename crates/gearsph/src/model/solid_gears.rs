@@ -45,22 +45,19 @@ fn contact_mesh<const D: usize>(
             kept.push(v);
         }
     }
+    // From each kept vertex's particle to its point in `points`.
+    let offsets = |points: &[[f64; 3]]| -> Vec<Vector<D>> {
+        kept.iter()
+            .map(|&v| {
+                let (q, x) = (points[v], e.positions[m.particles[v]]);
+                vector::<D>(&[q[0] - x[0], q[1] - x[1], q[2] - x[2]])
+            })
+            .collect()
+    };
     SurfaceMesh {
         particles: kept.iter().map(|&v| m.particles[v]).collect(),
-        offsets: kept
-            .iter()
-            .map(|&v| {
-                let (q, x) = (m.points[v], e.positions[m.particles[v]]);
-                vector::<D>(&[q[0] - x[0], q[1] - x[1], q[2] - x[2]])
-            })
-            .collect(),
-        carried_offsets: kept
-            .iter()
-            .map(|&v| {
-                let (q, x) = (m.carried[v], e.positions[m.particles[v]]);
-                vector::<D>(&[q[0] - x[0], q[1] - x[1], q[2] - x[2]])
-            })
-            .collect(),
+        offsets: offsets(&m.points),
+        carried_offsets: offsets(&m.carried),
         normals: kept
             .iter()
             .map(|&v| {

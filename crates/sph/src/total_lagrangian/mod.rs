@@ -130,11 +130,7 @@ impl<K: Kernel, const D: usize> TotalLagrangianSolver<K, D> {
         let pairs = match tl.periodic_along_z {
             None => ReferencePairs::build::<K>(&reference, body, &volume0, &smoothing),
             Some(period) => {
-                let (lo, hi) = reference
-                    .iter()
-                    .fold((Real::INFINITY, -Real::INFINITY), |(a, b), x| {
-                        (a.min(x[D - 1]), b.max(x[D - 1]))
-                    });
+                let (lo, hi) = periodic::z_extent(&reference);
                 check_periodic_along_z(period, D, setup.graded, hi - lo, K::SUPPORT * h)?;
                 ReferencePairs::build_periodic::<K>(&reference, body, &volume0, h, period)
             }

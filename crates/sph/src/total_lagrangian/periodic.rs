@@ -8,6 +8,15 @@ use crate::math::{Real, Vector};
 use crate::neighbours::NeighbourList;
 use rayon::prelude::*;
 
+/// The lowest and highest z of the particles.
+pub(super) fn z_extent<const D: usize>(reference: &[Vector<D>]) -> (Real, Real) {
+    reference
+        .iter()
+        .fold((Real::INFINITY, -Real::INFINITY), |(a, b), x| {
+            (a.min(x[D - 1]), b.max(x[D - 1]))
+        })
+}
+
 /// Every `(j, image)` with `|X_i - X_j - image period e_z| < radius` for each particle i (the particle's own
 /// images included, itself not), in rising `(j, image)`.
 pub fn periodic_rows<const D: usize>(
@@ -16,11 +25,7 @@ pub fn periodic_rows<const D: usize>(
     period: Real,
 ) -> Vec<Vec<(u32, i8)>> {
     let n = reference.len();
-    let (lo, hi) = reference
-        .iter()
-        .fold((Real::INFINITY, -Real::INFINITY), |(a, b), x| {
-            (a.min(x[D - 1]), b.max(x[D - 1]))
-        });
+    let (lo, hi) = z_extent(reference);
     // Images reach at most `radius` beyond the span; the span is shorter than the period, so this many
     // periods cover it (i8 holds them: a period shorter than radius / 100 is refused where it is set).
     let reach = (radius / period).ceil() as i8 + 1;

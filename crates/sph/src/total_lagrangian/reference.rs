@@ -17,8 +17,8 @@ use rayon::prelude::*;
 pub struct ReferencePair<const D: usize> {
     /// The neighbour j.
     pub j: u32,
-    /// The periodic image of j that the pair reaches: `X_j + image * period e_z` ([`ReferencePairs::period`]);
-    /// 0 without periodicity.
+    /// The periodic image of j that the pair reaches: `X_j + image * period e_z`
+    /// ([`ReferencePairs::build_periodic`]); 0 without periodicity.
     pub image: i8,
     /// `g_ij = grad_X W(X_i - X_j, h)`, uncorrected, 1/m^(D+1).
     pub grad_w: Vector<D>,
@@ -33,6 +33,7 @@ pub struct ReferencePair<const D: usize> {
 pub struct ReferencePairs<const D: usize> {
     offsets: Vec<usize>,
     pairs: Vec<ReferencePair<D>>,
+    /// The period along z of [`Self::build_periodic`]; 0 when the neighbourhoods do not wrap.
     period: Real,
 }
 
@@ -68,7 +69,10 @@ impl<const D: usize> ReferencePairs<D> {
                     .iter()
                     .copied()
                     .filter(|&j| body[j as usize] == body[i])
-                    .map(|j| pair::<K, D>(i, j, 0, reference[i] - reference[j as usize], volume, h))
+                    .map(|j| {
+                        let h_ij = 0.5 * (h[i] + h[j as usize]);
+                        pair::<K, D>(i, j, 0, reference[i] - reference[j as usize], volume, h_ij)
+                    })
                     .collect()
             })
             .collect();
@@ -88,7 +92,6 @@ impl<const D: usize> ReferencePairs<D> {
         period: Real,
     ) -> Self {
         let rows = super::periodic::periodic_rows(reference, K::SUPPORT * h, period);
-        let smoothing = vec![h; reference.len()];
         let per_particle: Vec<Vec<ReferencePair<D>>> = rows
             .into_par_iter()
             .enumerate()
@@ -98,7 +101,7 @@ impl<const D: usize> ReferencePairs<D> {
                     .map(|(j, image)| {
                         let mut x_ij = reference[i] - reference[j as usize];
                         x_ij[D - 1] -= Real::from(image) * period;
-                        pair::<K, D>(i, j, image, x_ij, volume, &smoothing)
+                        pair::<K, D>(i, j, image, x_ij, volume, h)
                     })
                     .collect()
             })
@@ -119,14 +122,9 @@ impl<const D: usize> ReferencePairs<D> {
         }
     }
 
-    /// The period along z of [`Self::build_periodic`]; 0 when the neighbourhoods do not wrap.
-    pub fn period(&self) -> Real {
-        self.period
-    }
-
     /// The z shift of pair `p`'s image of j, `image * period`.
     #[inline]
-    pub fn image_shift(&self, p: &ReferencePair<D>) -> Real {
+    fn image_shift(&self, p: &ReferencePair<D>) -> Real {
         Real::from(p.image) * self.period
     }
 
@@ -182,17 +180,17 @@ impl<const D: usize> ReferencePairs<D> {
     }
 }
 
-/// The pair (i, j) to j's image `image` at the reference offset `x_ij = X_i - X_j(image)`.
+/// The pair (i, j) to j's image `image` at the reference offset `x_ij = X_i - X_j(image)`, smoothing length
+/// `h_ij`.
 fn pair<K: Kernel, const D: usize>(
     i: usize,
     j: u32,
     image: i8,
     x_ij: Vector<D>,
     volume: &[Real],
-    h: &[Real],
+    h_ij: Real,
 ) -> ReferencePair<D> {
     let r = x_ij.norm();
-    let h_ij = 0.5 * (h[i] + h[j as usize]);
     ReferencePair {
         j,
         image,
