@@ -237,7 +237,7 @@ fn acceleration_of<const D: usize>(
     pairs: &ReferencePairs<D>,
     viscosity: impl PairViscosity<D>,
 ) -> Vector<D> {
-    let (v_i, rho_i) = (inp.velocity[i], inp.density[i]);
+    let (x_i, v_i, rho_i) = (inp.position[i], inp.velocity[i], inp.density[i]);
     let pb_i = inp.pk1_corrected[i];
     let mut volume_gradient = Vector::<D>::zeros();
     let mut matrix_gradient = Vector::<D>::zeros();
@@ -248,7 +248,7 @@ fn acceleration_of<const D: usize>(
         matrix_gradient += q[j] * p.grad_w;
         let rho_ij = 0.5 * (rho_i + inp.density[j]);
         viscous += viscosity.term(
-            &pairs.current_offset(inp.position, i, p),
+            &pairs.current_offset(&x_i, inp.position, p),
             &(v_i - inp.velocity[j]),
             rho_ij,
             j,

@@ -136,9 +136,10 @@ impl<'a, const D: usize> HourglassInputs<'a, D> {
                 let mut g = Matrix::<D>::zeros();
                 let mut h = Vector::<D>::zeros();
                 let mut u = 0.0;
+                let x_i = self.reference[i];
                 for p in pairs.of(i) {
                     let j = p.j as usize;
-                    let x_ji = pairs.reference_offset(self.reference, i, p);
+                    let x_ji = pairs.reference_offset(&x_i, self.reference, p);
                     let gamma = self.deviation(i, j, &x_ji);
                     let cg = gamma * self.coefficient(i, p);
                     g += cg * x_ji.transpose();

@@ -128,33 +128,35 @@ impl<const D: usize> ReferencePairs<D> {
         Real::from(p.image) * self.period
     }
 
-    /// `X_j - X_i` of particle `i`'s pair `p`, to the image of j the pair reaches.
+    /// `X_j - X_i` of a pair `p` of the particle at `x_i` (reference positions), to the image of j the pair
+    /// reaches. The caller reads `x_i` once for all its pairs.
     #[inline]
     pub fn reference_offset(
         &self,
+        x_i: &Vector<D>,
         reference: &[Vector<D>],
-        i: usize,
         p: &ReferencePair<D>,
     ) -> Vector<D> {
-        let mut x_ji = reference[p.j as usize] - reference[i];
+        let mut x_ji = reference[p.j as usize] - x_i;
         if p.image != 0 {
             x_ji[D - 1] += self.image_shift(p);
         }
         x_ji
     }
 
-    /// `x_i - x_j` in the current configuration, to the image of j that pair `p` reaches.
+    /// `x_i - x_j` of a pair `p` of the particle at `x_i` (current positions), to the image of j that the pair
+    /// reaches.
     #[inline]
     pub fn current_offset(
         &self,
+        x_i: &Vector<D>,
         position: &[Vector<D>],
-        i: usize,
         p: &ReferencePair<D>,
     ) -> Vector<D> {
-        let mut x_ij = position[i] - position[p.j as usize];
-        if p.image != 0 {
-            x_ij[D - 1] -= self.image_shift(p);
-        }
+        // Without a branch in the force loop: the shift is +0.0 for a pair without an image (and without
+        // periodicity), which leaves x_i - x_j bit for bit.
+        let mut x_ij = x_i - position[p.j as usize];
+        x_ij[D - 1] -= self.image_shift(p);
         x_ij
     }
 
@@ -270,8 +272,9 @@ pub fn reference_corrections<const D: usize>(
     (0..reference.len())
         .into_par_iter()
         .map(|i| {
+            let x_i = reference[i];
             let m = pairs.of(i).iter().fold(Matrix::<D>::zeros(), |m, p| {
-                let x_ji = pairs.reference_offset(reference, i, p);
+                let x_ji = pairs.reference_offset(&x_i, reference, p);
                 m + (x_ji * volume[p.j as usize]) * p.grad_w.transpose()
             });
             try_inverse(&m, MIN_CORRECTION_DETERMINANT).unwrap_or_else(Matrix::<D>::identity)
