@@ -2,7 +2,8 @@
 //! `cargo run -p gear --example mesh_stiffness_table`.
 
 use gear::mesh_stiffness::{
-    fillet_foundations, mesh_cycle, tooth_pair_stiffness, MeshStiffnessParams, PlaneModel,
+    fillet_foundations, mesh_cycle, tooth_pair_stiffness, ContactModel, MeshStiffnessParams,
+    PlaneModel,
 };
 use gear::{Gear, GearError, GearPair, GearSpec, PairSpec};
 
@@ -13,6 +14,13 @@ const POISSON: f64 = 0.3;
 const POSITIONS: usize = 2000;
 /// 1 N/(mm um) in N/m per metre of face width.
 const N_PER_MM_UM: f64 = 1e9;
+/// Line load W = F_t / b at the reference circle, N/m (the mesh analysis' 200 N/mm).
+const LINE_LOAD: f64 = 200e3;
+
+/// The normal load along the line of action per unit face width of `LINE_LOAD`: W r_1 / r_b1.
+fn normal_load(p: &GearPair) -> f64 {
+    LINE_LOAD * p.driver().reference_radius() / p.driver().base_radius()
+}
 
 fn pair(m: f64, z: [u32; 2], x: [f64; 2], alpha_deg: f64) -> Result<GearPair, GearError> {
     let gear = |k: usize| {
@@ -56,7 +64,7 @@ fn report(
         p.driver().root_radius() / rim_ratio,
         p.driven().root_radius() / rim_ratio,
     ];
-    let params = MeshStiffnessParams::new(YOUNG, POISSON, radii);
+    let params = MeshStiffnessParams::new(YOUNG, POISSON, radii, normal_load(&p));
     let cycle = mesh_cycle(&p, POSITIONS, &params)?;
     let eps = p.contact_ratio();
     let pitch = p.working_pressure_angle().tan();
@@ -111,11 +119,19 @@ fn report(
     );
     let k_nf = tooth_pair_stiffness(&p, pitch, &no_fillet)?.k_total;
     let k_ps = tooth_pair_stiffness(&p, pitch, &stress)?.k_total;
+    let yang_sun = MeshStiffnessParams {
+        contact: ContactModel::YangSun,
+        ..params
+    };
+    let k_ys = tooth_pair_stiffness(&p, pitch, &yang_sun)?.k_total;
+    let mean_ys = mesh_cycle(&p, POSITIONS, &yang_sun)?.mean;
     println!(
-        "without foundation {:.3} ({:.3}x); plane stress {:.3}",
+        "without foundation {:.3} ({:.3}x); plane stress {:.3}; Yang & Sun's contact: single {:.3}, mean {:.3}",
         g(k_nf),
         k_nf / parts.k_total,
-        g(k_ps)
+        g(k_ps),
+        g(k_ys),
+        g(mean_ys)
     );
     let c_th = iso_single_stiffness(z, x);
     let c_b = (1.0 + 0.5 * (1.2 - 1.25)) * (1.0 - 0.02 * (20.0 - alpha_deg));
@@ -130,7 +146,37 @@ fn report(
     Ok(())
 }
 
+/// The single pair at the pitch point with both whole gears held at bores of 0.3 r, the set-up of the
+/// finite-element reference (scripts/fe_mesh_stiffness.py), at normal loads from 100 to 800 N/mm.
+fn whole_gears_at_bores(name: &str, p: &GearPair) -> Result<(), GearError> {
+    let bores = [
+        0.3 * p.driver().reference_radius(),
+        0.3 * p.driven().reference_radius(),
+    ];
+    let pitch = p.working_pressure_angle().tan();
+    println!("## {name}, bores at 0.3 r: single pair at the pitch point, N/(mm um)");
+    for load in [normal_load(p), 1e5, 2e5, 4e5, 8e5] {
+        let params = MeshStiffnessParams::new(YOUNG, POISSON, bores, load);
+        let k = tooth_pair_stiffness(p, pitch, &params)?;
+        let ys = MeshStiffnessParams {
+            contact: ContactModel::YangSun,
+            ..params
+        };
+        println!(
+            "F_n / b {:.1} N/mm: {:.3} (flattening k_h {:.2}); with Yang & Sun's contact {:.3}",
+            load / 1e3,
+            k.k_total / N_PER_MM_UM,
+            k.k_h / N_PER_MM_UM,
+            tooth_pair_stiffness(p, pitch, &ys)?.k_total / N_PER_MM_UM
+        );
+    }
+    println!();
+    Ok(())
+}
+
 fn main() -> Result<(), GearError> {
+    whole_gears_at_bores("paper pair", &pair(4e-3, [21, 42], [0.0, 0.0], 20.0)?)?;
+    whole_gears_at_bores("second pair", &pair(3e-3, [19, 31], [0.25, -0.1], 22.5)?)?;
     for h_f in [1.4, 2.0, 3.0, 5.0] {
         report(
             "paper pair m 4, z 21/42, x 0/0, 20 deg",

@@ -1,8 +1,8 @@
 //! The potential-energy mesh stiffness against its own formulas, ISO 6336-1 and the geometry of the mesh.
 
 use gear::mesh_stiffness::{
-    fillet_foundations, mesh_cycle, mesh_stiffness, tooth_pair_stiffness, MeshStiffnessParams,
-    PlaneModel, FILLET_ROOT_HALF_ANGLE_RANGE,
+    fillet_foundations, mesh_cycle, mesh_stiffness, tooth_pair_stiffness, ContactModel,
+    MeshStiffnessParams, PlaneModel, FILLET_ROOT_HALF_ANGLE_RANGE,
 };
 use gear::{Gear, GearPair, GearSpec, PairSpec};
 use std::f64::consts::PI;
@@ -14,6 +14,13 @@ const POISSON: f64 = 0.3;
 const RIM_RATIO: f64 = 2.0;
 /// 1 N/(mm um) in N/m per metre of face width.
 const N_PER_MM_UM: f64 = 1e9;
+/// The mesh analysis' line load W = F_t / b at the reference circle, N/m.
+const LINE_LOAD: f64 = 200e3;
+
+/// The normal load along the line of action per unit face width of `LINE_LOAD`: W r_1 / r_b1.
+fn normal_load(p: &GearPair) -> f64 {
+    LINE_LOAD * p.driver().reference_radius() / p.driver().base_radius()
+}
 
 fn pair(m: f64, z: [u32; 2], x: [f64; 2], alpha_deg: f64) -> GearPair {
     let gear = |k: usize| {
@@ -45,6 +52,7 @@ fn params(p: &GearPair) -> MeshStiffnessParams {
             p.driver().root_radius() / RIM_RATIO,
             p.driven().root_radius() / RIM_RATIO,
         ],
+        normal_load(p),
     )
 }
 
@@ -72,9 +80,12 @@ fn iso_theoretical_single_stiffness(z: [u32; 2], x: [f64; 2]) -> f64 {
 }
 
 #[test]
-fn hertz_stiffness_is_pi_e_over_four_one_minus_nu_squared() {
+fn yang_and_suns_hertz_stiffness_is_pi_e_over_four_one_minus_nu_squared() {
     let p = paper_pair();
-    let strain = params(&p);
+    let strain = MeshStiffnessParams {
+        contact: ContactModel::YangSun,
+        ..params(&p)
+    };
     let k = tooth_pair_stiffness(&p, pitch_point(&p), &strain).unwrap();
     let want = PI * YOUNG / (4.0 * (1.0 - POISSON * POISSON));
     assert!((k.k_h - want).abs() <= 1e-15 * want, "{} vs {want}", k.k_h);
@@ -275,6 +286,7 @@ fn a_body_held_further_from_the_teeth_is_softer() {
                 p.driver().root_radius() / h_f,
                 p.driven().root_radius() / h_f,
             ],
+            normal_load(&p),
         );
         let k = tooth_pair_stiffness(&p, pitch_point(&p), &pr)
             .unwrap()
@@ -340,6 +352,15 @@ fn inputs_outside_the_model_are_refused_with_their_name() {
         }),
         "quadrature_points"
     );
+    for w in [0.0, -1.0, f64::INFINITY, f64::NAN] {
+        assert_eq!(
+            named(MeshStiffnessParams {
+                contact: ContactModel::Flattening { line_load: w },
+                ..pr
+            }),
+            "line_load"
+        );
+    }
     assert_eq!(mesh_cycle(&p, 0, &pr).unwrap_err().name(), "n_positions");
     // Without the foundation the inner radius plays no part.
     let rigid = MeshStiffnessParams {
@@ -348,4 +369,104 @@ fn inputs_outside_the_model_are_refused_with_their_name() {
         ..pr
     };
     assert!(tooth_pair_stiffness(&p, hi, &rigid).is_ok());
+}
+
+/// The flanks' flattening grows with ln(1 / a), a ~ sqrt(load): four times the load halves the Hertz half-width,
+/// so the pair's compliance falls by 2 ln 2 per flank times 2 / (pi E'), the teeth's parts unchanged (Weber's
+/// logarithm, h >> a: a few thousandths off).
+#[test]
+fn the_pair_stiffens_with_the_load_by_webers_logarithm() {
+    for p in [paper_pair(), second_pair()] {
+        let low = params(&p);
+        let high = MeshStiffnessParams {
+            contact: ContactModel::Flattening {
+                line_load: 4.0 * normal_load(&p),
+            },
+            ..low
+        };
+        let a = tooth_pair_stiffness(&p, pitch_point(&p), &low).unwrap();
+        let b = tooth_pair_stiffness(&p, pitch_point(&p), &high).unwrap();
+        assert_eq!(a.driver, b.driver);
+        assert_eq!(a.driven, b.driven);
+        let drop = 1.0 / a.k_total - 1.0 / b.k_total;
+        let e_plane = YOUNG / (1.0 - POISSON * POISSON);
+        let weber = 2.0 / (PI * e_plane) * 2.0 * 2f64.ln();
+        println!(
+            "k {:.3} -> {:.3} N/(mm um); compliance drop {drop:e} against Weber {weber:e}",
+            a.k_total / N_PER_MM_UM,
+            b.k_total / N_PER_MM_UM
+        );
+        assert!((drop / weber - 1.0).abs() < 0.01, "{drop} vs {weber}");
+    }
+}
+
+/// Pairs in contact at once deflect alike along the line of action: each pair, loaded alone by its own share
+/// W k_j / k_mesh, has the stiffness the mesh gave it, and the shares add up to the mesh's load.
+#[test]
+fn pairs_in_contact_share_the_load_so_that_they_deflect_alike() {
+    for p in [paper_pair(), second_pair()] {
+        let pr = params(&p);
+        let cycle = mesh_cycle(&p, 24, &pr).unwrap();
+        let double: Vec<_> = cycle
+            .positions
+            .iter()
+            .filter(|m| m.pairs_in_contact == 2)
+            .collect();
+        assert!(
+            double.len() >= 8,
+            "{} positions in double contact",
+            double.len()
+        );
+        for m in double {
+            let shares: Vec<f64> = m
+                .pairs
+                .iter()
+                .map(|pair| normal_load(&p) * pair.stiffness / m.k_mesh)
+                .collect();
+            let (lo, hi) = p.roll_angle_range();
+            for (pair, &w) in m.pairs.iter().zip(&shares) {
+                let alone = MeshStiffnessParams {
+                    contact: ContactModel::Flattening { line_load: w },
+                    ..pr
+                };
+                let k = tooth_pair_stiffness(&p, pair.roll_angle.clamp(lo, hi), &alone)
+                    .unwrap()
+                    .k_total;
+                assert!(
+                    (k - pair.stiffness).abs() <= 1e-11 * k,
+                    "roll {}: {k} vs {}",
+                    pair.roll_angle,
+                    pair.stiffness
+                );
+            }
+            // Unequal pairs carry unequal loads, and a pair that carries less is softer than it would be alone.
+            let alone = tooth_pair_stiffness(&p, m.roll_angle, &pr).unwrap().k_total;
+            assert!(m.pairs[0].stiffness < alone);
+        }
+    }
+}
+
+/// The single-pair stiffness at the pitch point of whole gears held at bores of 0.3 r, against a converged
+/// plane-strain finite-element model of the same gears, held and loaded alike (P2 triangles, a/40 at the
+/// contact; both gears loaded by the Hertz pressure of F_n / b = 212.8 N/mm at the pitch point, k from the contact
+/// points' displacements along the line of action): 11.45 N/(mm um). 5% asked, -2.3% measured; with Yang & Sun's
+/// contact the model is +16.5%.
+#[test]
+fn single_pair_at_the_pitch_point_is_within_5_percent_of_a_whole_gear_finite_element_model() {
+    let p = paper_pair();
+    let bores = [
+        0.3 * p.driver().reference_radius(),
+        0.3 * p.driven().reference_radius(),
+    ];
+    let pr = MeshStiffnessParams::new(YOUNG, POISSON, bores, 212.8e3);
+    let k = tooth_pair_stiffness(&p, pitch_point(&p), &pr)
+        .unwrap()
+        .k_total
+        / N_PER_MM_UM;
+    let fe = 11.45;
+    println!(
+        "model {k:.3} N/(mm um) against FE {fe}: {:+.2}%",
+        100.0 * (k / fe - 1.0)
+    );
+    assert!((k / fe - 1.0).abs() < 0.05, "{k}");
 }

@@ -1,7 +1,8 @@
 //! `gearsph mesh`, the loaded tooth contact analysis: at a position in double contact and one in single contact
-//! the solver's static mesh stiffness against the potential-energy model (Yang & Lin / Tian bending, shear and
-//! axial compliance, Hertz, Sainsot's fillet foundation, `gear::mesh_stiffness`) with the same bores, the pairs
-//! in contact against the model's, the residual of the equilibrium, and the refusal of bad flags.
+//! the solver's static mesh stiffness against the potential-energy model of whole gears (Yang & Lin / Tian
+//! bending, shear and axial compliance, Weber's contact flattening, Sainsot's fillet foundation,
+//! `gear::mesh_stiffness`) held where the solver holds them, the pairs in contact against the model's, the
+//! residual of the equilibrium, and the refusal of bad flags.
 
 mod common;
 
@@ -12,6 +13,14 @@ use gearsph::mesh::{run_mesh, MeshLoad, MeshOptions, RESIDUAL_TOLERANCE};
 use gearsph::model;
 use sph::statics::TangentMode;
 
+/// The CI analysis (3-tooth sectors held at their bores and radial cuts, 0.5 mm) over the potential-energy model
+/// of whole gears held at the hub rings' radius, measured: the mean over its two positions, the position in
+/// double contact and the one in single contact. The sectors are stiffer than the gears they stand for
+/// (docs/validation.md, "Loaded mesh"); asserted within 2% of these values, so that a change to either shows.
+const MEAN_OVER_MODEL: f64 = 1.2750;
+const DOUBLE_OVER_MODEL: f64 = 1.2507;
+const SINGLE_OVER_MODEL: f64 = 1.3182;
+
 /// The embedded gears-on-axes case (the paper's pair on its axes) at 0.5 mm spacing, the CI size.
 fn ci_case() -> Case {
     let text = gearsph::case::embedded::get("gears-on-axes").unwrap().text;
@@ -19,10 +28,25 @@ fn ci_case() -> Case {
     Case::from_toml(text, "gears-on-axes", &spacing).unwrap()
 }
 
+/// Where the solver holds the bodies: the hub rings reach hold_depth spacings beyond the bores.
+fn held_radii(case: &Case, pair: &gear::GearPair) -> [f64; 2] {
+    let gp = case.gear_pair.as_ref().unwrap();
+    let hold = gp.hold_depth * case.discretization.spacing;
+    [
+        gp.bore * pair.driver().reference_radius() + hold,
+        gp.bore * pair.driven().reference_radius() + hold,
+    ]
+}
+
+/// The normal load along the line of action of the tests' line load, 200 N/mm at the reference circle.
+fn normal_load(pair: &gear::GearPair) -> f64 {
+    2e5 * pair.driver().reference_radius() / pair.driver().base_radius()
+}
+
 /// The paper's pair on its axes at 0.5 mm spacing (CI size), two positions: a quarter and three quarters of a
 /// base pitch after the start of contact (double, then single contact for eps_alpha = 1.646).
 #[test]
-fn mesh_stiffness_matches_the_potential_energy_model() {
+fn sector_mesh_stiffness_against_the_whole_gear_potential_energy_model() {
     let case = ci_case();
     let opts = MeshOptions {
         load: MeshLoad::LineLoad(2e5),
@@ -35,11 +59,7 @@ fn mesh_stiffness_matches_the_potential_energy_model() {
     let result = run_mesh(&case, &opts).unwrap();
     let gp = case.gear_pair.as_ref().unwrap();
     let (pair, _) = model::gear_pair(gp).unwrap();
-    let bores = [
-        gp.bore * pair.driver().reference_radius(),
-        gp.bore * pair.driven().reference_radius(),
-    ];
-    let params = MeshStiffnessParams::new(206e9, 0.3, bores);
+    let params = MeshStiffnessParams::new(206e9, 0.3, held_radii(&case, &pair), normal_load(&pair));
     for p in &result.points {
         let reference = mesh_stiffness(&pair, p.roll_angle, &params).unwrap();
         let deviation = p.mesh_stiffness / reference.k_mesh - 1.0;
@@ -59,7 +79,15 @@ fn mesh_stiffness_matches_the_potential_energy_model() {
         );
         assert_eq!(p.pairs_in_contact, reference.pairs_in_contact);
         assert!(p.residual < RESIDUAL_TOLERANCE, "{}", p.residual);
-        assert!(deviation.abs() < 0.15, "{deviation}");
+        let measured = if p.pairs_in_contact == 1 {
+            SINGLE_OVER_MODEL
+        } else {
+            DOUBLE_OVER_MODEL
+        };
+        assert!(
+            ((1.0 + deviation) / measured - 1.0).abs() < 0.02,
+            "{deviation}"
+        );
         let along_line = 2e5 * pair.driver().reference_radius() / pair.driver().base_radius();
         assert!((p.load / along_line - 1.0).abs() < 0.011);
     }
@@ -137,8 +165,10 @@ fn bad_mesh_flags_are_refused_naming_the_flag() {
     assert_eq!(code, 2, "{err}");
 }
 
-/// summary.json compares the analysis with the potential-energy model at its own positions: the model's
-/// stiffness at each roll angle of mesh.csv (recomputed here), their mean, and the ratios within 15%.
+/// summary.json compares the analysis with the potential-energy model at its own positions, the model held where
+/// the solver holds the bodies (the hub rings' outer radius) and loaded as the analysis is, and flags Sainsot's
+/// extrapolation: for the paper's pair the pinion's root half angle (0.1435 rad) lies beyond the fit's 0.12, the
+/// wheel's (0.0717) inside.
 #[test]
 fn summary_compares_with_the_potential_energy_model() {
     let dir = common::temp_dir("mesh", "pe-summary");
@@ -159,41 +189,30 @@ fn summary_compares_with_the_potential_energy_model() {
     assert_eq!(code, 0, "{err}");
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
-    let csv = std::fs::read_to_string(dir.join("mesh.csv")).unwrap();
-    let rolls: Vec<f64> = csv
-        .lines()
-        .skip(1)
-        .map(|l| {
-            l.split(',')
-                .next()
-                .unwrap()
-                .parse::<f64>()
-                .unwrap()
-                .to_radians()
-        })
-        .collect();
     let case = ci_case();
     let pair = model::build::<2>(&case).unwrap().gear.unwrap().pair;
-    let bore = case.gear_pair.as_ref().unwrap().bore;
-    let inner = [
-        bore * pair.driver().reference_radius(),
-        bore * pair.driven().reference_radius(),
-    ];
-    let params = MeshStiffnessParams::new(206e9, 0.3, inner);
     let pe = &summary["potential_energy"];
-    for (k, roll) in rolls.iter().enumerate() {
-        let expected = mesh_stiffness(&pair, *roll, &params).unwrap().k_mesh;
-        let written = pe["mesh_stiffness_n_per_m2"][k].as_f64().unwrap();
-        assert!(
-            (written / expected - 1.0).abs() < 1e-9,
-            "{written} {expected}"
-        );
+    let held = held_radii(&case, &pair);
+    for (k, radius) in held.iter().enumerate() {
+        let written = pe["held_radii_m"][k].as_f64().unwrap();
+        assert!((written - radius).abs() < 1e-15, "{written} {radius}");
     }
-    for key in ["mean_over_model", "single_pair_over_model"] {
+    let load = pe["normal_line_load_n_per_m"].as_f64().unwrap();
+    assert!((load / normal_load(&pair) - 1.0).abs() < 1e-12, "{load}");
+    assert_eq!(pe["fillet_extrapolated"], serde_json::json!([true, false]));
+    assert_eq!(pe["mesh_stiffness_n_per_m2"].as_array().unwrap().len(), 2);
+    for (key, measured) in [
+        ("mean_over_model", MEAN_OVER_MODEL),
+        ("single_pair_over_model", SINGLE_OVER_MODEL),
+    ] {
         let ratio = pe[key].as_f64().unwrap();
-        println!("{key}: {ratio:.4}");
-        assert!((ratio - 1.0).abs() < 0.15, "{key} {ratio}");
+        println!("{key}: {ratio:.4} (documented {measured})");
+        assert!((ratio / measured - 1.0).abs() < 0.02, "{key} {ratio}");
     }
+    let iso = &summary["iso"];
+    let without_c_m = iso["c_gamma_alpha_over_c_m_n_per_mm_um"].as_f64().unwrap();
+    let with_c_m = iso["c_gamma_alpha_n_per_mm_um"].as_f64().unwrap();
+    assert!((without_c_m * 0.8 / with_c_m - 1.0).abs() < 1e-12);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

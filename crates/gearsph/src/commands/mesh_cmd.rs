@@ -88,12 +88,18 @@ fn iso_comparison(
             "c_th_n_per_mm_um": r.c_th_n_per_mm_um(),
             "c_prime_n_per_mm_um": r.c_prime_n_per_mm_um(),
             "c_gamma_alpha_n_per_mm_um": r.c_gamma_alpha_n_per_mm_um(),
+            // ISO's c_gamma_alpha without C_M, its measured-over-theory factor, which no elastic model holds.
+            "c_gamma_alpha_over_c_m_n_per_mm_um":
+                r.c_gamma_alpha_n_per_mm_um() / gear::iso6336::THEORY_CORRECTION_FACTOR,
             "sigma_f0_driver_pa": r.sigma_f0_driver,
             "sigma_f0_driven_pa": r.sigma_f0_driven,
             "sigma_h0_pa": r.sigma_h0,
         },
         "comparison": {
             "mean_mesh_stiffness_over_c_gamma_alpha": result.mean_stiffness() / r.c_gamma_alpha,
+            "mean_mesh_stiffness_over_c_gamma_alpha_over_c_m": result.mean_stiffness()
+                * gear::iso6336::THEORY_CORRECTION_FACTOR
+                / r.c_gamma_alpha,
             "double_contact_fraction_minus_eps_alpha_minus_1":
                 result.double_contact_fraction() - (r.contact_ratio - 1.0),
             "peak_driver_root_stress_over_sigma_f0": peak(0) / r.sigma_f0_driver,
@@ -102,28 +108,30 @@ fn iso_comparison(
     }))
 }
 
-/// The potential-energy model's mesh stiffness (`gear::mesh_stiffness`, the bores of the model) at every
-/// position of the analysis, and the comparison: means over the positions, and the single-pair stiffness at the
-/// position nearest the pitch point in single contact (as `summary.json`'s `single_pair_stiffness_n_per_m2`).
+/// The potential-energy model's mesh stiffness (`gear::mesh_stiffness`: bodies held at `held_radii`, where the
+/// hub rings end, and the contact flattened under the analysis' normal load) at every position of the analysis,
+/// and the comparison: means over the positions, and the single-pair stiffness at the position nearest the pitch
+/// point in single contact (as `summary.json`'s `single_pair_stiffness_n_per_m2`).
 fn potential_energy_comparison(
     result: &crate::mesh::MeshResult,
-    bore: f64,
+    held_radii: [f64; 2],
     youngs_modulus: f64,
     poisson_ratio: f64,
 ) -> AppResult<serde_json::Value> {
-    use gear::mesh_stiffness::{mesh_stiffness, MeshStiffnessParams};
+    use gear::mesh_stiffness::{fillet_foundations, mesh_stiffness, MeshStiffnessParams};
     let pair = &result.gear.pair;
-    let inner = [
-        bore * pair.driver().reference_radius(),
-        bore * pair.driven().reference_radius(),
-    ];
-    let params = MeshStiffnessParams::new(youngs_modulus, poisson_ratio, inner);
+    // The torque W r_1 on the driver's hub is carried along the line of action at r_b1.
+    let normal_load =
+        result.line_load * pair.driver().reference_radius() / pair.driver().base_radius();
+    let params = MeshStiffnessParams::new(youngs_modulus, poisson_ratio, held_radii, normal_load);
+    let gear_error = |e| AppError::gear("gear_pair", e);
     let model: Vec<f64> = result
         .points
         .iter()
         .map(|p| mesh_stiffness(pair, p.roll_angle, &params).map(|m| m.k_mesh))
         .collect::<Result<_, _>>()
-        .map_err(|e| AppError::gear("gear_pair", e))?;
+        .map_err(gear_error)?;
+    let foundations = fillet_foundations(pair, &params).map_err(gear_error)?;
     let mean = model.iter().sum::<f64>() / model.len() as f64;
     let pitch_roll = pair.working_pressure_angle().tan();
     let single = (0..model.len())
@@ -135,6 +143,11 @@ fn potential_energy_comparison(
     let sph_single = single.map(|k| result.points[k].mesh_stiffness);
     let model_single = single.map(|k| model[k]);
     Ok(serde_json::json!({
+        "held_radii_m": held_radii,
+        "normal_line_load_n_per_m": normal_load,
+        // Sainsot's fit covers 1.4 <= h_f <= 7 and 0.01 <= theta_f <= 0.12: outside, the foundation's
+        // coefficients are extrapolated.
+        "fillet_extrapolated": [!foundations[0].within_fit, !foundations[1].within_fit],
         "mean_mesh_stiffness_n_per_m2": mean,
         "single_pair_stiffness_n_per_m2": model_single,
         "mesh_stiffness_n_per_m2": model,
@@ -215,10 +228,18 @@ pub fn mesh_case(
         .map(|m| m.elastic())
         .ok_or_else(|| AppError::bad_input("gear_pair.material: no such material"))?;
     let mut extra = iso_comparison(&result, material.youngs_modulus, material.poisson_ratio)?;
-    let bore = case.gear_pair.as_ref().map_or(0.0, |gp| gp.bore);
+    // The hub rings reach hold_depth spacings beyond the bores: that is where the solver holds the bodies.
+    let (bore, hold) = case.gear_pair.as_ref().map_or((0.0, 0.0), |gp| {
+        (gp.bore, gp.hold_depth * case.discretization.spacing)
+    });
+    let pair = &result.gear.pair;
+    let held_radii = [
+        bore * pair.driver().reference_radius() + hold,
+        bore * pair.driven().reference_radius() + hold,
+    ];
     extra["potential_energy"] = potential_energy_comparison(
         &result,
-        bore,
+        held_radii,
         material.youngs_modulus,
         material.poisson_ratio,
     )?;

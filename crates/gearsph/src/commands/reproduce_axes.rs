@@ -24,13 +24,21 @@ const RUN_QUARTER_PERIODS: f64 = 1.4;
 /// N/m, 53.06 against 52.86 us) at 30% of its particle-steps; 0.4 mm is 7.5% below (docs/performance.md).
 pub const AXES_SPACING: f64 = 0.3e-3;
 
+/// The load the lumped model's stiffness is first taken at, N/m (the mesh analysis' order of load).
+const LUMPED_START_LOAD: f64 = 2e5;
+
+/// Fixed-point steps of the lumped peak force: each shrinks its error some fiftyfold (k ~ ln F / 100), so 8
+/// reach rounding.
+const LUMPED_ITERATIONS: usize = 8;
+
 /// The lumped model of an impact on axes.
 struct LumpedImpact {
     /// Equivalent mass along the line of action, kg/m.
     m_eq: f64,
     /// Relative speed along the line of action, m/s.
     v_rel: f64,
-    /// The tooth pair's stiffness at the first contact (potential-energy model), N/m^2.
+    /// The tooth pair's stiffness at the first contact (potential-energy model, its secant stiffness at the
+    /// peak force), N/m^2.
     stiffness: f64,
 }
 
@@ -70,21 +78,34 @@ fn lumped_impact(case: &Case) -> AppResult<LumpedImpact> {
         .material(&spec.material)
         .ok_or_else(|| AppError::bad_input("the gear pair's material is not defined"))?
         .elastic();
-    let bore = |r: f64| spec.bore * r;
-    let params = MeshStiffnessParams::new(
-        material.youngs_modulus,
-        material.poisson_ratio,
-        [
-            bore(g.pair.driver().reference_radius()),
-            bore(g.pair.driven().reference_radius()),
-        ],
-    );
-    let stiffness = tooth_pair_stiffness(&g.pair, roll, &params)
-        .map_err(|e| AppError::bad_input(format!("the lumped model's stiffness: {e}")))?
-        .k_total;
+    // The bodies are held where their hub rings end, hold_depth spacings beyond the bores.
+    let held = |r: f64| spec.bore * r + spec.hold_depth * case.discretization.spacing;
+    let held_radii = [
+        held(g.pair.driver().reference_radius()),
+        held(g.pair.driven().reference_radius()),
+    ];
+    let m_eq = j1 * j2 / (j1 * rb2 * rb2 + j2 * rb1 * rb1);
+    let v_rel = g.driver_omega.abs() * rb1;
+    // The flattening stiffens the pair with the load: k is the secant stiffness at the peak force it gives,
+    // F = v_rel sqrt(k(F) m_eq), found by iteration (k changes by some 2% per doubling of F, so a few steps).
+    let stiffness_at = |load: f64| {
+        let params = MeshStiffnessParams::new(
+            material.youngs_modulus,
+            material.poisson_ratio,
+            held_radii,
+            load,
+        );
+        tooth_pair_stiffness(&g.pair, roll, &params)
+            .map(|c| c.k_total)
+            .map_err(|e| AppError::bad_input(format!("the lumped model's stiffness: {e}")))
+    };
+    let mut stiffness = stiffness_at(LUMPED_START_LOAD)?;
+    for _ in 0..LUMPED_ITERATIONS {
+        stiffness = stiffness_at(v_rel * (stiffness * m_eq).sqrt())?;
+    }
     Ok(LumpedImpact {
-        m_eq: j1 * j2 / (j1 * rb2 * rb2 + j2 * rb1 * rb1),
-        v_rel: g.driver_omega.abs() * rb1,
+        m_eq,
+        v_rel,
         stiffness,
     })
 }
@@ -143,8 +164,8 @@ pub fn axes_section(
         "\n## Gears on their axes (240 rpm)\n\nThe driver carries its whole gear's moment of inertia and the \
          driven gear turns on its axis against its own (case `gears-on-axes`), instead of a free one-tooth sector \
          striking a held rim. Against the two-inertia lumped model F = v_rel sqrt(k m_eq), at a quarter period \
-         (pi/2) sqrt(m_eq / k), with k the potential-energy stiffness of the tooth pair at the first contact \
-         (docs/mesh.md):\n\n| | peak contact force [N/m] | at [us] |\n|---|---|---|\n",
+         (pi/2) sqrt(m_eq / k), with k the potential-energy stiffness of the tooth pair at the first contact, \
+         its secant stiffness at the peak force (docs/mesh.md):\n\n| | peak contact force [N/m] | at [us] |\n|---|---|---|\n",
     );
     let _ = writeln!(
         s,
