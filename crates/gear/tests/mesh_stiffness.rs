@@ -447,26 +447,39 @@ fn pairs_in_contact_share_the_load_so_that_they_deflect_alike() {
 }
 
 /// The single-pair stiffness at the pitch point of whole gears held at bores of 0.3 r, against a converged
-/// plane-strain finite-element model of the same gears, held and loaded alike (P2 triangles, a/40 at the
-/// contact; both gears loaded by the Hertz pressure of F_n / b = 212.8 N/mm at the pitch point, k from the contact
-/// points' displacements along the line of action): 11.45 N/(mm um). 5% asked, -2.3% measured; with Yang & Sun's
-/// contact the model is +16.5%.
+/// plane-strain finite-element model of the same gears, held and loaded alike (scripts/fe_mesh_stiffness.py:
+/// whole gears from the exact outlines, P2 triangles down to a/40 at the contact, both flanks loaded by the Hertz
+/// pressure of F_n / b = W / cos(alpha_w), W = 200 N/mm, at the pitch point, k = F_n / (u_1 + u_2) from the contact
+/// points' displacements along the line of action; the last refinement changes k by under 1e-5): 11.453 N/(mm um)
+/// for the paper's pair (212.84 N/mm), 12.301 for the second pair (217.76 N/mm). 5% asked; measured -2.3% and
+/// -2.9%. With Yang & Sun's contact the model is +16.4% and +16.1%.
 #[test]
 fn single_pair_at_the_pitch_point_is_within_5_percent_of_a_whole_gear_finite_element_model() {
-    let p = paper_pair();
-    let bores = [
-        0.3 * p.driver().reference_radius(),
-        0.3 * p.driven().reference_radius(),
-    ];
-    let pr = MeshStiffnessParams::new(YOUNG, POISSON, bores, 212.8e3);
-    let k = tooth_pair_stiffness(&p, pitch_point(&p), &pr)
-        .unwrap()
-        .k_total
-        / N_PER_MM_UM;
-    let fe = 11.45;
-    println!(
-        "model {k:.3} N/(mm um) against FE {fe}: {:+.2}%",
-        100.0 * (k / fe - 1.0)
-    );
-    assert!((k / fe - 1.0).abs() < 0.05, "{k}");
+    for (p, load, fe) in [
+        (paper_pair(), 212.84e3, 11.453),
+        (second_pair(), 217.76e3, 12.301),
+    ] {
+        let bores = [
+            0.3 * p.driver().reference_radius(),
+            0.3 * p.driven().reference_radius(),
+        ];
+        let pr = MeshStiffnessParams::new(YOUNG, POISSON, bores, load);
+        let at = |pr: &MeshStiffnessParams| {
+            tooth_pair_stiffness(&p, pitch_point(&p), pr)
+                .unwrap()
+                .k_total
+                / N_PER_MM_UM
+        };
+        let k = at(&pr);
+        let yang_sun = at(&MeshStiffnessParams {
+            contact: ContactModel::YangSun,
+            ..pr
+        });
+        println!(
+            "model {k:.3} N/(mm um) against FE {fe}: {:+.2}% (Yang & Sun's contact {:+.2}%)",
+            100.0 * (k / fe - 1.0),
+            100.0 * (yang_sun / fe - 1.0)
+        );
+        assert!((k / fe - 1.0).abs() < 0.05, "{k}");
+    }
 }

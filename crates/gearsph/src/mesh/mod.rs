@@ -10,6 +10,7 @@
 //! corrected until the load is within [`LOAD_TOLERANCE`] of the one asked for, and the mesh stiffness is that load
 //! over the driver's turn along the line of action, `k = F_bt / (r_b1 delta_theta)`.
 
+mod load_control;
 pub mod outputs;
 
 use crate::case::{AxisSpec, Case, ContactPointChoice, DrivenFixed, TeethModelled};
@@ -17,14 +18,15 @@ use crate::gear_stress::{fillet_storage, root_stress};
 use crate::model::{self, GearModel};
 use crate::solver_choice::{with_kernel, WithKernel};
 use crate::{AppError, AppResult};
+use load_control::LoadSearch;
 use sph::statics::{StaticCost, StaticProblem, TangentMode};
 use sph::total_lagrangian::TotalLagrangianSolver;
 use sph::{Kernel, Vector};
 
 /// The relative load error at which a position is accepted.
 pub const LOAD_TOLERANCE: f64 = 0.01;
-/// Approaches (the first guess and its secant corrections) within which a position must reach its load; a
-/// position that does not is a failed analysis (exit code 3), not an off-target point.
+/// Approaches (the first guess and its corrections, `load_control.rs`) within which a position must reach its
+/// load; a position that does not is a failed analysis (exit code 3), not an off-target point.
 pub const LOAD_TRIES: usize = 8;
 /// The residual (out-of-balance forces over the load) at which a static solve stops.
 pub const RESIDUAL_TOLERANCE: f64 = 1e-4;
@@ -260,6 +262,7 @@ fn solve_position<K: Kernel>(
     let mut evaluations = 0;
     let mut load = 0.0;
     let mut reached = false;
+    let mut search = LoadSearch::new(at.target);
     for _ in 0..LOAD_TRIES {
         if step != 0.0 {
             *approach += step;
@@ -294,8 +297,7 @@ fn solve_position<K: Kernel>(
             reached = true;
             break;
         }
-        // The secant through the origin (the mesh is nearly linear at this load), at most doubling the approach.
-        step = *approach * (at.target / load - 1.0).min(1.0);
+        step = search.next(*approach, load) - *approach;
     }
     if !reached {
         return Err(AppError::SimulationFailed(format!(
