@@ -16,8 +16,12 @@ use gear::mesh_stiffness::{tooth_pair_stiffness, MeshStiffnessParams};
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// How far past the lumped model's quarter period the run goes: far enough to pass the SPH peak.
-const RUN_QUARTER_PERIODS: f64 = 1.4;
+/// How far past the lumped model's quarter period the run goes: far enough to pass the SPH peak, which comes
+/// earlier (at 0.83 of it at 0.3 mm), since the 3-tooth sectors are stiffer than the whole gears of the model.
+const RUN_QUARTER_PERIODS: f64 = 1.1;
+
+/// A peak within this fraction of the run's end may not have been passed: the report says so.
+const PEAK_AT_END: f64 = 0.05;
 
 /// The spacing of the section's run, m, unless `reproduce --fine` (the case's own, 0.2 mm). Its peak contact
 /// force and the time of the peak agree with the 0.2 mm run's within 1.3% and 0.4% (5.9828e5 against 6.0606e5
@@ -160,6 +164,11 @@ pub fn axes_section(
     print_result_line(out, &r.summary);
     let (peak, at) = force_peak(&r);
     let (f_model, t_model) = (lumped.peak_force(), lumped.quarter_period());
+    let unpassed = if at > (1.0 - PEAK_AT_END) * end {
+        " (at the end of the run: the peak may not have been passed)"
+    } else {
+        ""
+    };
     let mut s = String::from(
         "\n## Gears on their axes (240 rpm)\n\nThe driver carries its whole gear's moment of inertia and the \
          driven gear turns on its axis against its own (case `gears-on-axes`), instead of a free one-tooth sector \
@@ -177,7 +186,7 @@ pub fn axes_section(
     );
     let _ = writeln!(
         s,
-        "| SPH, gears on their axes ({} particles, dx {} mm) | {peak:.4e} ({:+.1}%) | {:.2} ({:+.1}%) |",
+        "| SPH, gears on their axes ({} particles, dx {} mm) | {peak:.4e} ({:+.1}%) | {:.2} ({:+.1}%){unpassed} |",
         r.summary["particles"],
         case.discretization.spacing * 1e3,
         100.0 * (peak / f_model - 1.0),
