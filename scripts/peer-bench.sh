@@ -6,13 +6,13 @@
 #   scripts/peer-bench.sh [SCRATCH] [GEARSPH]
 #
 # SCRATCH (default /tmp/gearsph-peers) receives a virtual environment with the LAMMPS wheel (it carries MACHDYN)
-# and the mpich wheel (libmpi), and the LAMMPS logs. GEARSPH defaults to target/release/gearsph (build it with
-# `cargo build --release`). LAMMPS runs on RANKS MPI ranks with one thread each (it has no OpenMP variant of
+# and the mpich wheel (libmpi), and the LAMMPS logs. GEARSPH defaults to target/peer/gearsph (build it with
+# `cargo build --profile peer -p gearsph`: fat LTO, one codegen unit). LAMMPS runs on RANKS MPI ranks with one thread each (it has no OpenMP variant of
 # these pair styles), gearsph on as many threads (`--threads`). Environment: REPEATS (3), RANKS (2).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 scratch="${1:-/tmp/gearsph-peers}"
-gearsph="${2:-$here/../target/release/gearsph}"
+gearsph="${2:-$here/../target/peer/gearsph}"
 repeats="${REPEATS:-3}"
 ranks="${RANKS:-2}"
 mkdir -p "$scratch"
