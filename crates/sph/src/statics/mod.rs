@@ -8,11 +8,15 @@
 //!
 //! The tangent stiffness is the sum of the bodies' (elastic and hourglass) and the contact's,
 //! `K = K_body + K_contact` ([`TangentMode::Split`]; [`tangent`]):
-//! - `K_body` is assembled once by finite differences of the internal forces with a colouring: the internal
-//!   force on a particle depends only on particles within two kernel supports
-//!   ([`TotalLagrangianSolver::support_radius`]), so every particle of one colour, all further than twice that
-//!   apart, is displaced at once, and each changed force is attributed to the one displaced particle within
-//!   reach. A colour costs one force evaluation per direction. At small strains it hardly changes with the
+//! - `K_body` is assembled once by finite differences of the internal forces with a colouring: every particle
+//!   of one colour, all further than twice the coupling radius apart, is displaced at once, and each changed
+//!   force is attributed to the one displaced particle within reach. The coupling radius is that of the full
+//!   forces, two kernel supports ([`TotalLagrangianSolver::support_radius`]) and the contact's reach: with two
+//!   supports alone, the radius the elastic and hourglass forces reach in theory, the attribution went wrong
+//!   near the contact (some change of the internal forces reaches further, not found which), and the error grew
+//!   with the bodies: the first tangent of an 11-tooth sector at 0.7 mm gave a residual falling by 0.57 per
+//!   iteration, whole gears by 0.9 (they did not converge), where the full-force tangent gives 0.15; with the
+//!   full radius the split tangent's iterations are the full tangent's to the digits printed. A colour costs one force evaluation per direction. At small strains it hardly changes with the
 //!   load, and a body turned rigidly about z since it was assembled has the assembled tangent turned with it,
 //!   `R K R^T`, so it serves every later configuration.
 //! - `K_contact` couples only the particles that carry the contact
@@ -123,7 +127,7 @@ pub struct StaticProblem<'a, K: Kernel, const D: usize> {
     cell: Real,
     /// Coupling radius of the full forces, m: two kernel supports and the contact's reach.
     reach: Real,
-    /// Coupling radius of the internal forces, m: two kernel supports.
+    /// Coupling radius of the body tangent's colouring, m: the full forces' (see the module's documentation).
     body_reach: Real,
     mode: TangentMode,
     /// The bodies' tangent ([`TangentMode::Split`]): the lower half of its symmetric part (the whole of it where
@@ -187,7 +191,7 @@ impl<'a, K: Kernel, const D: usize> StaticProblem<'a, K, D> {
             slot,
             cell,
             reach: 2.0 * support + contact_reach,
-            body_reach: 2.0 * support,
+            body_reach: 2.0 * support + contact_reach,
             mode,
             body_tangent: None,
             tangent: None,
