@@ -17,8 +17,8 @@ use sph::statics::TangentMode;
 /// of whole gears held at the hub rings' radius, measured: the mean over its two positions, the position in
 /// double contact and the one in single contact. The sectors are stiffer than the gears they stand for
 /// (docs/validation.md, "Loaded mesh"); asserted within 2% of these values, so that a change to either shows.
-const MEAN_OVER_MODEL: f64 = 1.2750;
-const DOUBLE_OVER_MODEL: f64 = 1.2507;
+const MEAN_OVER_MODEL: f64 = 1.2742;
+const DOUBLE_OVER_MODEL: f64 = 1.2493;
 const SINGLE_OVER_MODEL: f64 = 1.3182;
 
 /// The embedded gears-on-axes case (the paper's pair on its axes) at 0.5 mm spacing, the CI size.
@@ -133,6 +133,39 @@ fn second_pair_against_the_whole_gear_potential_energy_model() {
         assert_eq!(p.pairs_in_contact, reference.pairs_in_contact);
         assert!((ratio / measured - 1.0).abs() < 0.02, "{ratio}");
     }
+}
+
+/// The split tangent converges as the full-force tangent does on a sector large enough for the body tangent's
+/// errors to show: 11 teeth per gear at 0.7 mm with one surface layer, one position in single contact. With the
+/// body tangent's colouring at two kernel supports the residual fell by 0.57 per iteration (0.15 with the full
+/// tangent) and whole gears did not converge; at the full coupling radius the two take the same iterations.
+#[test]
+fn a_large_sector_converges_with_the_split_tangent_as_with_the_full_one() {
+    let text = gearsph::case::embedded::get("gears-on-axes").unwrap().text;
+    let overrides = [
+        "discretization.spacing=0.7e-3",
+        "gear_pair.surface_layers=1",
+        "gear_pair.teeth=11",
+    ]
+    .map(String::from);
+    let case = Case::from_toml(text, "gears-on-axes", &overrides).unwrap();
+    let iterations = |tangent| {
+        let opts = MeshOptions {
+            load: MeshLoad::LineLoad(2e5),
+            positions: 1,
+            roll_angles: Some(vec![18.94f64.to_radians()]),
+            max_iterations: 50,
+            progress: None,
+            tangent,
+        };
+        run_mesh(&case, &opts).unwrap().cost.iterations
+    };
+    let (split, full) = (
+        iterations(TangentMode::Split),
+        iterations(TangentMode::Full),
+    );
+    println!("Newton iterations: split {split}, full {full}");
+    assert!(split <= full + 2, "split {split}, full {full}");
 }
 
 /// The split tangent (the bodies' tangent assembled once, the contact's block apart) reaches the same equilibrium
