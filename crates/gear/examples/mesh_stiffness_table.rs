@@ -2,7 +2,7 @@
 //! `cargo run -p gear --example mesh_stiffness_table`.
 
 use gear::mesh_stiffness::{
-    fillet_foundations, mesh_cycle, tooth_pair_stiffness, ContactModel, MeshStiffnessParams,
+    fillet_foundations, mesh_cycle, tooth_pair_stiffness, ContactCompliance, MeshStiffnessParams,
     PlaneModel,
 };
 use gear::{Gear, GearError, GearPair, GearSpec, PairSpec};
@@ -120,7 +120,7 @@ fn report(
     let k_nf = tooth_pair_stiffness(&p, pitch, &no_fillet)?.k_total;
     let k_ps = tooth_pair_stiffness(&p, pitch, &stress)?.k_total;
     let yang_sun = MeshStiffnessParams {
-        contact: ContactModel::YangSun,
+        contact: ContactCompliance::YangSun,
         ..params
     };
     let k_ys = tooth_pair_stiffness(&p, pitch, &yang_sun)?.k_total;
@@ -159,7 +159,7 @@ fn whole_gears_at_bores(name: &str, p: &GearPair) -> Result<(), GearError> {
         let params = MeshStiffnessParams::new(YOUNG, POISSON, bores, load);
         let k = tooth_pair_stiffness(p, pitch, &params)?;
         let ys = MeshStiffnessParams {
-            contact: ContactModel::YangSun,
+            contact: ContactCompliance::YangSun,
             ..params
         };
         println!(

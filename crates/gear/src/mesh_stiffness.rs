@@ -69,7 +69,7 @@ impl PlaneModel {
 
 /// How the contact between the flanks enters the chain of springs.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum ContactModel {
+pub enum ContactCompliance {
     /// Both flanks flattened under the Hertz pressure of the load each pair carries, from the contact point to
     /// the tooth's centreline (Weber & Banaschek 1953; `flattening.rs`). `line_load` is the mesh's normal force
     /// along the line of action per metre of face width, N/m; a single pair carries all of it, pairs in contact
@@ -100,7 +100,7 @@ pub struct MeshStiffnessParams {
     /// are built in rigidly at the root circle.
     pub fillet_foundation: bool,
     /// The contact's compliance (default: the flattening at the line load given to [`MeshStiffnessParams::new`]).
-    pub contact: ContactModel,
+    pub contact: ContactCompliance,
     /// Gauss-Legendre points per integral (default [`DEFAULT_QUADRATURE_POINTS`]).
     pub quadrature_points: usize,
 }
@@ -121,7 +121,7 @@ impl MeshStiffnessParams {
             plane: PlaneModel::PlaneStrain,
             inner_radii,
             fillet_foundation: true,
-            contact: ContactModel::Flattening { line_load },
+            contact: ContactCompliance::Flattening { line_load },
             quadrature_points: DEFAULT_QUADRATURE_POINTS,
         }
     }
@@ -142,7 +142,7 @@ impl MeshStiffnessParams {
     }
 
     /// Yang & Sun's Hertz stiffness of a line contact per unit face width, k_h = pi E' / 4 (pi E / (4 (1 - nu^2))
-    /// in plane strain), the contact of [`ContactModel::YangSun`]. It depends neither on the load nor on the
+    /// in plane strain), the contact of [`ContactCompliance::YangSun`]. It depends neither on the load nor on the
     /// curvatures.
     pub fn hertz_stiffness(&self) -> f64 {
         PI * self.plane_modulus() / 4.0
@@ -151,18 +151,18 @@ impl MeshStiffnessParams {
     /// The contact stiffness of one pair at `geometry` carrying `line_load` (N/m; unused by Yang & Sun).
     fn contact_stiffness(&self, geometry: &ContactGeometry, line_load: f64) -> f64 {
         match self.contact {
-            ContactModel::Flattening { .. } => {
+            ContactCompliance::Flattening { .. } => {
                 1.0 / geometry.compliance(line_load, self.plane_modulus(), self.plane_poisson())
             }
-            ContactModel::YangSun => self.hertz_stiffness(),
+            ContactCompliance::YangSun => self.hertz_stiffness(),
         }
     }
 
     /// The mesh's line load of the flattening; none for Yang & Sun.
     pub fn line_load(&self) -> Option<f64> {
         match self.contact {
-            ContactModel::Flattening { line_load } => Some(line_load),
-            ContactModel::YangSun => None,
+            ContactCompliance::Flattening { line_load } => Some(line_load),
+            ContactCompliance::YangSun => None,
         }
     }
 

@@ -1,7 +1,7 @@
 //! The potential-energy mesh stiffness against its own formulas, ISO 6336-1 and the geometry of the mesh.
 
 use gear::mesh_stiffness::{
-    fillet_foundations, mesh_cycle, mesh_stiffness, tooth_pair_stiffness, ContactModel,
+    fillet_foundations, mesh_cycle, mesh_stiffness, tooth_pair_stiffness, ContactCompliance,
     MeshStiffnessParams, PlaneModel, FILLET_ROOT_HALF_ANGLE_RANGE,
 };
 use gear::{Gear, GearPair, GearSpec, PairSpec};
@@ -83,7 +83,7 @@ fn iso_theoretical_single_stiffness(z: [u32; 2], x: [f64; 2]) -> f64 {
 fn yang_and_suns_hertz_stiffness_is_pi_e_over_four_one_minus_nu_squared() {
     let p = paper_pair();
     let strain = MeshStiffnessParams {
-        contact: ContactModel::YangSun,
+        contact: ContactCompliance::YangSun,
         ..params(&p)
     };
     let k = tooth_pair_stiffness(&p, pitch_point(&p), &strain).unwrap();
@@ -355,7 +355,7 @@ fn inputs_outside_the_model_are_refused_with_their_name() {
     for w in [0.0, -1.0, f64::INFINITY, f64::NAN] {
         assert_eq!(
             named(MeshStiffnessParams {
-                contact: ContactModel::Flattening { line_load: w },
+                contact: ContactCompliance::Flattening { line_load: w },
                 ..pr
             }),
             "line_load"
@@ -379,7 +379,7 @@ fn the_pair_stiffens_with_the_load_by_webers_logarithm() {
     for p in [paper_pair(), second_pair()] {
         let low = params(&p);
         let high = MeshStiffnessParams {
-            contact: ContactModel::Flattening {
+            contact: ContactCompliance::Flattening {
                 line_load: 4.0 * normal_load(&p),
             },
             ..low
@@ -426,7 +426,7 @@ fn pairs_in_contact_share_the_load_so_that_they_deflect_alike() {
             let (lo, hi) = p.roll_angle_range();
             for (pair, &w) in m.pairs.iter().zip(&shares) {
                 let alone = MeshStiffnessParams {
-                    contact: ContactModel::Flattening { line_load: w },
+                    contact: ContactCompliance::Flattening { line_load: w },
                     ..pr
                 };
                 let k = tooth_pair_stiffness(&p, pair.roll_angle.clamp(lo, hi), &alone)
@@ -472,7 +472,7 @@ fn single_pair_at_the_pitch_point_is_within_5_percent_of_a_whole_gear_finite_ele
         };
         let k = at(&pr);
         let yang_sun = at(&MeshStiffnessParams {
-            contact: ContactModel::YangSun,
+            contact: ContactCompliance::YangSun,
             ..pr
         });
         println!(
