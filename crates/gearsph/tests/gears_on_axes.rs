@@ -20,6 +20,10 @@ fn axes_case(overrides: &[&str]) -> Case {
     Case::from_toml(text, "gears-on-axes", &o).unwrap()
 }
 
+/// How long the impacts on axes run, in lumped quarter periods: just past the 15% the peak's time may be late by,
+/// so that a later peak still fails the test (its largest force is then at the run's end, beyond the 15%).
+const RUN_QUARTERS: f64 = 1.16;
+
 /// The coarse model of the CI tests: 0.4 mm spacing (4400 particles).
 const COARSE: &str = "discretization.spacing=0.4e-3";
 
@@ -341,7 +345,7 @@ fn impact_on_axes_matches_the_two_inertia_model() {
     )
     .unwrap();
     let (mut peak, mut at) = (0.0_f64, 0.0);
-    while s.time() < 1.4 * quarter {
+    while s.time() < RUN_QUARTERS * quarter {
         s.step().unwrap();
         let f = s.contact_forces()[0].norm();
         if f > peak {
@@ -416,7 +420,7 @@ fn impact_on_axes_in_3d_matches_the_two_inertia_model() {
     )
     .unwrap();
     let (mut peak, mut at) = (0.0_f64, 0.0);
-    while s.time() < 1.4 * quarter {
+    while s.time() < RUN_QUARTERS * quarter {
         s.step().unwrap();
         let f = s.contact_forces()[0].norm();
         if f > peak {

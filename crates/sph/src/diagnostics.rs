@@ -106,23 +106,119 @@ pub fn contact_width<const D: usize>(
 /// The smallest distance between particles of different bodies, looked for up to `search_radius` (returned when
 /// no pair is closer). Touching bodies sampled on lattices have one spacing; a much smaller value means the bodies
 /// interpenetrate.
+///
+/// Only particles within `search_radius` of another body's bounding box can have a partner that near, so the
+/// search runs over those alone (for two gear sectors, the few near the mesh): the same minimum over the same
+/// pairs, at a fraction of the cost of a grid over the whole model at every history row.
 pub fn min_interbody_distance<const D: usize>(
     solver: &impl Simulation<D>,
     search_radius: Real,
 ) -> Real {
     let p = solver.particles();
-    let grid = CellGrid::new(&p.position, search_radius);
+    closest_of_different_bodies(&p.position, &p.body, search_radius)
+}
+
+/// [`min_interbody_distance`] of particles at `position` in bodies `body`.
+fn closest_of_different_bodies<const D: usize>(
+    position: &[Vector<D>],
+    body: &[u16],
+    search_radius: Real,
+) -> Real {
+    let boxes = body_boxes(position, body);
+    let near: Vec<usize> = (0..position.len())
+        .into_par_iter()
+        .filter(|&i| {
+            let b = body[i] as usize;
+            boxes.iter().enumerate().any(|(c, bx)| {
+                c != b && bx.distance_squared(&position[i]) <= search_radius * search_radius
+            })
+        })
+        .collect();
+    let body: Vec<u16> = near.iter().map(|&i| body[i]).collect();
+    let position: Vec<Vector<D>> = near.iter().map(|&i| position[i]).collect();
+    let grid = CellGrid::new(&position, search_radius);
     // In parallel: a minimum is the same in any order, so the result does not depend on the thread count.
-    (0..p.len())
+    (0..position.len())
         .into_par_iter()
         .map(|i| {
             let mut best = search_radius;
-            grid.for_each_within(&p.position, p.position[i], search_radius, |j| {
-                if p.body[j] != p.body[i] {
-                    best = best.min((p.position[j] - p.position[i]).norm());
+            grid.for_each_within(&position, position[i], search_radius, |j| {
+                if body[j] != body[i] {
+                    best = best.min((position[j] - position[i]).norm());
                 }
             });
             best
         })
         .reduce(|| search_radius, Real::min)
+}
+
+/// The axis-aligned bounding box of a body's particles.
+struct BodyBox<const D: usize> {
+    lo: Vector<D>,
+    hi: Vector<D>,
+}
+
+impl<const D: usize> BodyBox<D> {
+    /// Squared distance from `x` to the box (0 inside; infinite for a body without particles).
+    fn distance_squared(&self, x: &Vector<D>) -> Real {
+        (0..D)
+            .map(|k| (self.lo[k] - x[k]).max(x[k] - self.hi[k]).max(0.0).powi(2))
+            .sum()
+    }
+}
+
+/// The bounding box of every body, indexed by body.
+fn body_boxes<const D: usize>(position: &[Vector<D>], body: &[u16]) -> Vec<BodyBox<D>> {
+    let n = body.iter().map(|&b| b as usize + 1).max().unwrap_or(0);
+    let mut boxes: Vec<BodyBox<D>> = (0..n)
+        .map(|_| BodyBox {
+            lo: Vector::<D>::from_element(Real::INFINITY),
+            hi: Vector::<D>::from_element(Real::NEG_INFINITY),
+        })
+        .collect();
+    for (x, &b) in position.iter().zip(body) {
+        let bx = &mut boxes[b as usize];
+        bx.lo = bx.lo.inf(x);
+        bx.hi = bx.hi.sup(x);
+    }
+    boxes
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The search over the particles near the other bodies' boxes finds the minimum of all pairs, compared with
+    /// every pair of a three-body cloud (bodies overlapping, touching and far apart).
+    #[test]
+    fn the_closest_pair_of_different_bodies_is_every_pairs_minimum() {
+        let mut state = 12345_u64;
+        let mut uniform = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as Real / (1u64 << 53) as Real
+        };
+        let mut position = Vec::new();
+        let mut body = Vec::new();
+        for (b, (x0, y0)) in [(0.0, 0.0), (0.9, 0.3), (5.0, 5.0)].iter().enumerate() {
+            for _ in 0..400 {
+                position.push(Vector::<2>::new(x0 + uniform(), y0 + uniform()));
+                body.push(b as u16);
+            }
+        }
+        for radius in [0.02, 0.1, 0.5] {
+            let mut every = radius;
+            for i in 0..position.len() {
+                for j in 0..position.len() {
+                    let d = (position[j] - position[i]).norm();
+                    if body[i] != body[j] && d < radius {
+                        every = every.min(d);
+                    }
+                }
+            }
+            assert!(every < radius, "the cloud has pairs within {radius}");
+            assert_eq!(closest_of_different_bodies(&position, &body, radius), every);
+        }
+    }
 }
