@@ -192,20 +192,13 @@ mod tests {
     /// every pair of a three-body cloud (bodies overlapping, touching and far apart).
     #[test]
     fn the_closest_pair_of_different_bodies_is_every_pairs_minimum() {
-        let mut state = 12345_u64;
-        let mut uniform = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as Real / (1u64 << 53) as Real
-        };
+        let offsets = [(0.0, 0.0), (0.9, 0.3), (5.0, 5.0)];
         let mut position = Vec::new();
         let mut body = Vec::new();
-        for (b, (x0, y0)) in [(0.0, 0.0), (0.9, 0.3), (5.0, 5.0)].iter().enumerate() {
-            for _ in 0..400 {
-                position.push(Vector::<2>::new(x0 + uniform(), y0 + uniform()));
-                body.push(b as u16);
-            }
+        for (b, (x0, y0)) in offsets.iter().enumerate() {
+            let cloud = crate::neighbours::tests::pseudo_random_points::<2>(400, 12345 + b as u64);
+            position.extend(cloud.iter().map(|x| x + Vector::<2>::new(*x0, *y0)));
+            body.extend(std::iter::repeat_n(b as u16, cloud.len()));
         }
         for radius in [0.02, 0.1, 0.5] {
             let mut every = radius;

@@ -271,7 +271,7 @@ impl<const D: usize> CellGrid<D> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     #[test]
@@ -284,7 +284,8 @@ mod tests {
         );
     }
 
-    fn pseudo_random_points<const D: usize>(n: usize, seed: u64) -> Vec<Vector<D>> {
+    /// `n` points uniform in the unit cube, the same for the same seed (an LCG: no test dependency needed).
+    pub(crate) fn pseudo_random_points<const D: usize>(n: usize, seed: u64) -> Vec<Vector<D>> {
         let mut s = seed;
         let mut next = || {
             s = s

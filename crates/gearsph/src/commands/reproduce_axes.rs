@@ -17,8 +17,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 /// How long the run goes, in lumped quarter periods: the SPH peak comes earlier (at 0.83 of it at 0.3 mm and at
-/// 0.2 mm), since the 3-tooth sectors are stiffer than the whole gears of the model, so the run passes it by a
-/// fifth of its time, and the next ripple of the force (some 11 us later) is lower.
+/// 0.2 mm), since the 3-tooth sectors are stiffer than the whole gears of the model, so the run passes it by 17%
+/// of its time, and the next ripple of the force (some 11 us later) is lower.
 const RUN_QUARTER_PERIODS: f64 = 1.0;
 
 /// A peak within this fraction of the run's end may not have been passed: the report says so.
